@@ -23,6 +23,8 @@ pub struct ShadedGrid {
     pub matte: bool,
     /// `[x0, y0, x1, y1]` in raster space (empty when nothing can be seen).
     pub bound: [f32; 4],
+    /// The same for each row of micropolygons, so a bucket skips the rows it misses.
+    pub row_bounds: Vec<[f32; 4]>,
     /// The nearest depth of a micropolygon that can be seen.
     pub near: f32,
     /// The displays' variables at each point: planes of `nu × nv`, channel after channel.
@@ -45,6 +47,11 @@ impl ShadedGrid {
         // No variables to carry: an opaque fragment is only a depth and a colour.
         let plain = samples.channels == 0;
         for j in 0..nv - 1 {
+            let [rx0, ry0, rx1, ry1] = self.row_bounds[j];
+            let (columns, rows) = samples.cells(rx0, ry0, rx1, ry1);
+            if columns.is_empty() || rows.is_empty() {
+                continue;
+            }
             for i in 0..nu - 1 {
                 if !self.seen[j * (nu - 1) + i] {
                     continue;

@@ -491,9 +491,12 @@ impl Hider<'_> {
             })
             .collect();
         let mut seen = Vec::with_capacity((nu - 1) * (nv - 1));
-        let mut bound = [f32::MAX, f32::MAX, f32::MIN, f32::MIN];
+        const NONE: [f32; 4] = [f32::MAX, f32::MAX, f32::MIN, f32::MIN];
+        let mut bound = NONE;
         let mut near = f32::INFINITY;
+        let mut row_bounds = Vec::with_capacity(nv - 1);
         for j in 0..nv - 1 {
+            let mut row = NONE;
             for i in 0..nu - 1 {
                 let k = [
                     j * nu + i,
@@ -519,17 +522,24 @@ impl Hider<'_> {
                 if visible {
                     for x in k {
                         let c = raster[x];
-                        bound = [
-                            bound[0].min(c.x),
-                            bound[1].min(c.y),
-                            bound[2].max(c.x),
-                            bound[3].max(c.y),
+                        row = [
+                            row[0].min(c.x),
+                            row[1].min(c.y),
+                            row[2].max(c.x),
+                            row[3].max(c.y),
                         ];
                         near = near.min(c.z);
                     }
                 }
                 seen.push(visible);
             }
+            bound = [
+                bound[0].min(row[0]),
+                bound[1].min(row[1]),
+                bound[2].max(row[2]),
+                bound[3].max(row[3]),
+            ];
+            row_bounds.push(row);
         }
         ShadedGrid {
             nu,
@@ -541,6 +551,7 @@ impl Hider<'_> {
             constant: a.interpolation == Interpolation::Constant,
             matte: a.matte,
             bound,
+            row_bounds,
             near,
             aov: Vec::new(),
         }
