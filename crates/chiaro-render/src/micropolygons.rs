@@ -64,10 +64,10 @@ impl ShadedGrid {
                 ];
                 let corners = k.map(|x| self.raster[x]);
                 let (x0, x1) = corners.iter().fold((f32::MAX, f32::MIN), |(lo, hi), c| {
-                    (lo.min(c.x), hi.max(c.x))
+                    (less(lo, c.x), more(hi, c.x))
                 });
                 let (y0, y1) = corners.iter().fold((f32::MAX, f32::MIN), |(lo, hi), c| {
-                    (lo.min(c.y), hi.max(c.y))
+                    (less(lo, c.y), more(hi, c.y))
                 });
                 let (columns, rows) = samples.cells(x0, y0, x1, y1);
                 if columns.is_empty() || rows.is_empty() {
@@ -99,7 +99,7 @@ impl ShadedGrid {
                     let Some((xa, xb)) = outline.across(ya, yb) else {
                         continue;
                     };
-                    let (cells, _) = samples.cells(xa, ya, xb, ya);
+                    let cells = samples.columns(xa, xb);
                     let first = cells.start.max(columns.start);
                     let last = cells.end.min(columns.end);
                     for cell in cy * row + first..cy * row + last.max(first) {
@@ -150,6 +150,27 @@ impl ShadedGrid {
     }
 }
 
+/// The lesser of two numbers, in one instruction: unlike `f32::min` it does not look for
+/// NaN, which raster positions never are once a grid is seen.
+#[inline(always)]
+fn less(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The greater of two numbers, as `less` is the lesser.
+#[inline(always)]
+fn more(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
 /// A micropolygon's outline (corners `0 1 3 2`), each edge with its inverse slope in `y`,
 /// to find how far across it reaches within a band of rows of samples: the band's cells
 /// outside that reach need no test.
@@ -183,14 +204,14 @@ impl Outline {
             if yhi < ya || ylo > yb {
                 continue;
             }
-            let (y0, y1) = (ylo.max(ya), yhi.min(yb));
+            let (y0, y1) = (more(ylo, ya), less(yhi, yb));
             let (x0, x1) = if py == qy {
                 (px, qx)
             } else {
                 (px + (y0 - py) * slope, px + (y1 - py) * slope)
             };
-            lo = lo.min(x0.min(x1));
-            hi = hi.max(x0.max(x1));
+            lo = less(lo, less(x0, x1));
+            hi = more(hi, more(x0, x1));
         }
         (lo <= hi).then_some((lo, hi))
     }

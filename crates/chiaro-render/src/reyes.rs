@@ -504,9 +504,15 @@ impl Hider<'_> {
                     (j + 1) * nu + i,
                     (j + 1) * nu + i + 1,
                 ];
-                let in_depth = k
-                    .iter()
-                    .all(|x| raster[*x].z > self.camera.near && raster[*x].z <= self.camera.far);
+                // Within the clipping range, and at a raster position (a displacement
+                // can make a point NaN or infinite).
+                let in_depth = k.iter().all(|x| {
+                    let c = raster[*x];
+                    c.z > self.camera.near
+                        && c.z <= self.camera.far
+                        && c.x.is_finite()
+                        && c.y.is_finite()
+                });
                 let facing = a.sides == Sides::Two || {
                     let (q, nn) = (at(p, k[0]), at(ng, k[0]));
                     q[0] * nn[0] + q[1] * nn[1] + q[2] * nn[2] <= 0.0

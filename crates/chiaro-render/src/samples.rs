@@ -63,6 +63,50 @@ pub struct Samples {
     /// How many of those cells no opaque surface covers yet (while any is, nothing is
     /// hidden everywhere).
     uncovered: usize,
+    /// `needed` in the cells' own coordinates, clamped to the rectangle, and the raster
+    /// `y` where each row of cells begins: `cells` and `rows_y` run for every
+    /// micropolygon and every band of it, so they only compare and multiply.
+    span: CellSpan,
+    row_y: Vec<f32>,
+}
+
+/// Raster coordinates to cell coordinates: `cell = (raster - origin) · per`, and the
+/// least and greatest cell coordinates the filter needs.
+#[derive(Clone, Copy, Debug)]
+struct CellSpan {
+    origin: [f32; 2],
+    per: [f32; 2],
+    lo: [f32; 2],
+    hi: [f32; 2],
+}
+
+impl CellSpan {
+    /// The cells on one axis a raster interval overlaps, among the needed ones (`lo` or
+    /// `hi` NaN counts as unbounded). Cell `c` spans `[c, c + 1)`: an interval that
+    /// starts inside the last needed cell, beyond the needed edge, still reaches it, so a
+    /// bucket's edge cells get covered and it can tell when all are.
+    #[inline]
+    fn cells(&self, axis: usize, lo: f32, hi: f32) -> Range<usize> {
+        let (lo, hi) = (
+            (lo - self.origin[axis]) * self.per[axis],
+            (hi - self.origin[axis]) * self.per[axis],
+        );
+        let lo = if lo > self.lo[axis] {
+            lo
+        } else {
+            self.lo[axis]
+        };
+        let hi = if hi < self.hi[axis] {
+            hi
+        } else {
+            self.hi[axis]
+        };
+        if hi < 0.0 {
+            return 0..0;
+        }
+        let (first, end) = (lo as usize, hi as usize + 1);
+        first..end.max(first)
+    }
 }
 
 /// What a sample holds before anything covers it.
@@ -151,6 +195,13 @@ impl Samples {
             count: 0,
             needed: [f32::MIN, f32::MIN, f32::MAX, f32::MAX],
             uncovered: 0,
+            span: CellSpan {
+                origin: [0.0; 2],
+                per: [1.0; 2],
+                lo: [0.0; 2],
+                hi: [-1.0; 2],
+            },
+            row_y: Vec::new(),
         };
         samples.reset(
             [x0, y0, width, height],
@@ -169,16 +220,23 @@ impl Samples {
         (self.x0, self.y0, self.width, self.height) = (x0, y0, width, height);
         self.positions.resize(count, (0.0, 0.0));
         self.patterns.clear();
-        let row = width * sx;
         for y in y0..y0 + height {
-            for x in x0..x0 + width {
-                let p = Jitter::pattern(x, y);
-                self.patterns.push(p);
-                for k in 0..sx * sy {
-                    let (i, j) = (k % sx, k / sx);
-                    let cell = ((y - y0) * sy + j) * row + (x - x0) * sx + i;
-                    let (ox, oy) = self.jitter.offset(p, k);
-                    self.positions[cell] = (x as f32 + ox, y as f32 + oy);
+            self.patterns
+                .extend((x0..x0 + width).map(|x| Jitter::pattern(x, y)));
+        }
+        // Row by row of cells, so no cell index needs a division.
+        let mut cells = self.positions.iter_mut();
+        for (py, line) in self.patterns.chunks_exact(width.max(1)).enumerate() {
+            let y = (y0 + py) as f32;
+            for j in 0..sy {
+                for (px, &p) in line.iter().enumerate() {
+                    let x = (x0 + px) as f32;
+                    let offsets = &self.jitter.offsets[(p * sy + j) * sx..(p * sy + j + 1) * sx];
+                    // Offsets first: `zip` asks its first iterator first, so no cell is
+                    // taken once the offsets run out.
+                    for ((ox, oy), cell) in offsets.iter().zip(cells.by_ref()) {
+                        *cell = (x + ox, y + oy);
+                    }
                 }
             }
         }
@@ -198,6 +256,32 @@ impl Samples {
             self.layered[cell] = false;
         }
         self.count = count;
+        // The greatest cell coordinate of a rectangle `n` cells long is the float just
+        // below `n`, whose cell is the last one.
+        let last = |n: usize| {
+            if n == 0 {
+                -1.0
+            } else {
+                f32::from_bits((n as f32).to_bits() - 1)
+            }
+        };
+        let (origin, per) = ([x0 as f32, y0 as f32], [sx as f32, sy as f32]);
+        let [nx0, ny0, nx1, ny1] = needed;
+        let (ends, lows, highs) = ([width * sx, height * sy], [nx0, ny0], [nx1, ny1]);
+        let mut span = CellSpan {
+            origin,
+            per,
+            lo: [0.0; 2],
+            hi: [0.0; 2],
+        };
+        for a in 0..2 {
+            span.lo[a] = ((lows[a] - origin[a]) * per[a]).max(0.0);
+            span.hi[a] = ((highs[a] - origin[a]) * per[a]).min(last(ends[a]));
+        }
+        self.span = span;
+        self.row_y.clear();
+        self.row_y
+            .extend((0..=height * sy).map(|cy| y0 as f32 + cy as f32 / sy as f32));
         let (columns, rows) = self.cells(needed[0], needed[1], needed[2], needed[3]);
         self.uncovered = columns.len() * rows.len();
     }
@@ -240,31 +324,19 @@ impl Samples {
     /// The columns and rows of the cells a raster rectangle overlaps among those the
     /// filter needs (empty ranges when it misses them).
     pub fn cells(&self, x0: f32, y0: f32, x1: f32, y1: f32) -> (Range<usize>, Range<usize>) {
-        let [nx0, ny0, nx1, ny1] = self.needed;
-        let (x0, y0, x1, y1) = (x0.max(nx0), y0.max(ny0), x1.min(nx1), y1.min(ny1));
-        let span = |lo: f32, hi: f32, origin: usize, per: usize, count: usize| {
-            let (lo, hi) = (
-                (lo - origin as f32) * per as f32,
-                (hi - origin as f32) * per as f32,
-            );
-            if hi < 0.0 || lo >= (count * per) as f32 {
-                return 0..0;
-            }
-            let a = lo.max(0.0) as usize;
-            let b = (hi.max(0.0) as usize).saturating_add(1).min(count * per);
-            a..b
-        };
-        (
-            span(x0, x1, self.x0, self.sx, self.width),
-            span(y0, y1, self.y0, self.sy, self.height),
-        )
+        (self.span.cells(0, x0, x1), self.span.cells(1, y0, y1))
+    }
+
+    /// The columns of the cells a raster interval of `x` overlaps among those needed.
+    #[inline]
+    pub fn columns(&self, x0: f32, x1: f32) -> Range<usize> {
+        self.span.cells(0, x0, x1)
     }
 
     /// The band of raster `y` a row of cells spans.
     #[inline]
     pub fn rows_y(&self, cy: usize) -> (f32, f32) {
-        let y = self.y0 as f32 + cy as f32 / self.sy as f32;
-        (y, y + 1.0 / self.sy as f32)
+        (self.row_y[cy], self.row_y[cy + 1])
     }
 
     /// The greatest depth of the nearest opaque surfaces over the cells the filter needs
@@ -441,6 +513,21 @@ mod tests {
             s.position(2, 3, 1),
             Samples::new([2, 2, 3, 3], 2, 2, 0).position(2, 3, 1)
         );
+    }
+
+    #[test]
+    fn cells_of_an_interval_stop_at_the_needed_ones_and_reach_the_edge_cell() {
+        let mut s = Samples::new([0, 0, 1, 1], 4, 4, 0);
+        // Pixels 15..33, of which the filter needs raster 15.5..32.5: cells 2..=70.
+        s.reset([15, 15, 18, 18], [15.5, 15.5, 32.5, 32.5]);
+        assert_eq!(s.cells(0.0, 0.0, 100.0, 100.0), (2..71, 2..71));
+        assert_eq!(s.cells(20.0, 20.1, 20.1, 20.2), (20..21, 20..21));
+        // Starting in cell 70, past the needed edge at its start, reaches cell 70 only.
+        assert_eq!(s.columns(32.6, 40.0), 70..71);
+        assert!(s.columns(32.8, 40.0).is_empty());
+        assert!(s.columns(0.0, 15.4).is_empty());
+        assert_eq!(s.columns(f32::NAN, 16.0), 2..5);
+        assert!(s.cells(1e30, 0.0, 2e30, 1.0).0.is_empty());
     }
 
     #[test]
