@@ -16,7 +16,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 use rayon::prelude::*;
 
 use crate::aov::Channel;
-use crate::filter::{Filter, Rgba};
+use crate::filter::Filter;
 use crate::plan::Job;
 use crate::reyes::ShadedGrid;
 use crate::samples::{Jitter, Samples};
@@ -204,7 +204,7 @@ pub fn render(
                 let (colours, extra) = samples.resolve();
                 let rect = [bx, by, bw, bh];
                 let block = Block {
-                    rgba: spread.apply(samples, colours.as_flattened(), Rgba, rect),
+                    rgba: spread.apply_rgba(samples, &colours, rect),
                     extra: if ch > 0 {
                         spread.apply(samples, &extra, ch, rect)
                     } else {

@@ -2,6 +2,8 @@
 //! sinc) and the filtering of samples into pixels. A filter of width `w` covers `w` pixels,
 //! centred on the pixel.
 
+use std::ops::Range;
+
 use crate::samples::{Jitter, Samples, PATTERNS};
 
 /// A `PixelFilter` with its widths.
@@ -106,10 +108,15 @@ impl Filter {
                 }
             }
         }
+        let sums = ranges
+            .iter()
+            .map(|&(first, end)| weights[first..end].iter().map(|(_, w)| w).sum())
+            .collect();
         Spread {
             reach: (rx, ry),
             weights,
             ranges,
+            sums,
         }
     }
 
@@ -130,95 +137,157 @@ pub struct Spread {
     /// the pixel filtered (rows from `-reach.1`, `dx` fastest): `ranges` of `weights`.
     weights: Vec<(usize, f32)>,
     ranges: Vec<(usize, usize)>,
-}
-
-/// Floats per sample in the values a filter spreads: a constant the compiler can unroll
-/// for colour and alpha, or a number of variables only known at run time.
-pub trait Stride: Copy {
-    fn floats(self) -> usize;
-}
-
-/// Colour and alpha: four floats.
-#[derive(Clone, Copy)]
-pub struct Rgba;
-
-impl Stride for Rgba {
-    #[inline(always)]
-    fn floats(self) -> usize {
-        4
-    }
-}
-
-impl Stride for usize {
-    #[inline(always)]
-    fn floats(self) -> usize {
-        self
-    }
+    /// The sum of each range's weights, so a pixel's total takes one addition per
+    /// neighbour instead of one per sample.
+    sums: Vec<f32>,
 }
 
 impl Spread {
-    /// Filters the resolved values of a rectangle's samples (`stride` floats per cell, in
-    /// `samples`' cell order) into the pixels of the rectangle `x0, y0, width, height` of the
-    /// image, which must lie inside it with the filter's reach (or at the image's edge,
-    /// where no samples are): `stride` floats per pixel.
+    /// Filters the resolved colour and alpha of a rectangle's samples (in `samples`' cell
+    /// order) into the pixels of the rectangle `x0, y0, width, height` of the image, which
+    /// must lie inside it with the filter's reach (or at the image's edge, where no
+    /// samples are): four floats per pixel. Two sums take the samples in turn, so adding
+    /// one need not wait for the previous.
+    pub fn apply_rgba(&self, samples: &Samples, values: &[[f32; 4]], rect: [usize; 4]) -> Vec<f32> {
+        let [_, _, width, height] = rect;
+        let mut out = vec![0.0; width * height * 4];
+        self.each_pixel(samples, rect, |at, sources| {
+            let mut sum = [[0.0f32; 4]; 2];
+            sources.each(|base, within, weights| {
+                let mut pairs = weights.chunks_exact(2);
+                for pair in &mut pairs {
+                    for (acc, &(k, w)) in sum.iter_mut().zip(pair) {
+                        let v = &values[base + within[k]];
+                        for q in 0..4 {
+                            acc[q] += w * v[q];
+                        }
+                    }
+                }
+                for &(k, w) in pairs.remainder() {
+                    let v = &values[base + within[k]];
+                    for q in 0..4 {
+                        sum[0][q] += w * v[q];
+                    }
+                }
+            });
+            for q in 0..4 {
+                out[at * 4 + q] = (sum[0][q] + sum[1][q]) / sources.total;
+            }
+        });
+        out
+    }
+
+    /// Filters `stride` floats per cell (the displays' variables) as `apply_rgba` filters
+    /// colour: `stride` floats per pixel.
     pub fn apply(
         &self,
         samples: &Samples,
         values: &[f32],
-        stride: impl Stride,
+        stride: usize,
         rect: [usize; 4],
     ) -> Vec<f32> {
-        let s = stride.floats();
-        let [x0, y0, width, height] = rect;
-        let (rx, ry) = (self.reach.0 as isize, self.reach.1 as isize);
-        let (sx, sy) = (samples.sx, samples.sy);
-        let across = (2 * rx + 1) as usize;
-        let offsets = across * (2 * ry + 1) as usize;
-        let (ax, ay) = (samples.x0 as isize, samples.y0 as isize);
-        let (bx, by) = (ax + samples.width as isize, ay + samples.height as isize);
-        let mut out = vec![0.0; width * height * s];
-        let mut sum = vec![0.0f32; s];
+        let [_, _, width, height] = rect;
+        let mut out = vec![0.0; width * height * stride];
+        let mut sum = vec![0.0f32; stride];
+        self.each_pixel(samples, rect, |at, sources| {
+            sum.fill(0.0);
+            sources.each(|base, within, weights| {
+                for &(k, w) in weights {
+                    let cell = base + within[k];
+                    let v = &values[cell * stride..(cell + 1) * stride];
+                    for (acc, v) in sum.iter_mut().zip(v) {
+                        *acc += w * v;
+                    }
+                }
+            });
+            for (o, acc) in out[at * stride..(at + 1) * stride].iter_mut().zip(&sum) {
+                *o = acc / sources.total;
+            }
+        });
+        out
+    }
+
+    /// Calls `pixel` for each pixel of `rect` that some sample reaches, with its index in
+    /// the rectangle and its sources.
+    #[inline(always)]
+    fn each_pixel(
+        &self,
+        samples: &Samples,
+        [x0, y0, width, height]: [usize; 4],
+        mut pixel: impl FnMut(usize, &Sources),
+    ) {
+        let (rx, ry) = self.reach;
+        let (ax, ay) = (samples.x0, samples.y0);
+        let (bx, by) = (ax + samples.width, ay + samples.height);
         // Each sample's cell from its pixel's first.
-        let within: Vec<usize> = (0..sx * sy)
+        let sx = samples.sx;
+        let within: Vec<usize> = (0..sx * samples.sy)
             .map(|k| (k / sx) * samples.row() + k % sx)
             .collect();
         for y in y0..y0 + height {
             for x in x0..x0 + width {
-                sum.fill(0.0);
-                let mut total = 0.0f32;
-                for dy in -ry..=ry {
-                    let py = y as isize + dy;
-                    if py < ay || py >= by {
-                        continue;
-                    }
-                    for dx in -rx..=rx {
-                        let px = x as isize + dx;
-                        if px < ax || px >= bx {
-                            continue;
-                        }
-                        let (px, py) = (px as usize, py as usize);
-                        let offset = (dy + ry) as usize * across + (dx + rx) as usize;
-                        let pattern = samples.pattern(px, py);
-                        let (first, end) = self.ranges[pattern * offsets + offset];
-                        let base = samples.index(px, py, 0);
-                        for &(k, w) in &self.weights[first..end] {
-                            let cell = base + within[k];
-                            for (acc, v) in sum.iter_mut().zip(&values[cell * s..(cell + 1) * s]) {
-                                *acc += w * v;
-                            }
-                            total += w;
-                        }
-                    }
-                }
-                if total != 0.0 {
-                    let at = ((y - y0) * width + (x - x0)) * s;
-                    for (o, acc) in out[at..at + s].iter_mut().zip(&sum) {
-                        *o = acc / total;
-                    }
+                let mut sources = Sources {
+                    spread: self,
+                    samples,
+                    within: &within,
+                    x,
+                    y,
+                    columns: x.saturating_sub(rx).max(ax)..(x + rx + 1).min(bx),
+                    rows: y.saturating_sub(ry).max(ay)..(y + ry + 1).min(by),
+                    total: 0.0,
+                };
+                let mut total = 0.0;
+                sources.pixels(|_, range| total += self.sums[range]);
+                sources.total = total;
+                if sources.total != 0.0 {
+                    pixel((y - y0) * width + (x - x0), &sources);
                 }
             }
         }
-        out
+    }
+}
+
+/// The samples that reach one pixel: those of the pixels within the filter's reach.
+struct Sources<'a> {
+    spread: &'a Spread,
+    samples: &'a Samples,
+    /// Each sample's cell from its pixel's first.
+    within: &'a [usize],
+    x: usize,
+    y: usize,
+    columns: Range<usize>,
+    rows: Range<usize>,
+    /// The sum of their weights.
+    total: f32,
+}
+
+impl Sources<'_> {
+    /// Calls `f` with each pixel within reach: its first cell and the place of its
+    /// pattern's weights.
+    #[inline(always)]
+    fn pixels(&self, mut f: impl FnMut(usize, usize)) {
+        let (rx, ry) = self.spread.reach;
+        let across = 2 * rx + 1;
+        let offsets = across * (2 * ry + 1);
+        for py in self.rows.clone() {
+            for px in self.columns.clone() {
+                let offset = (py + ry - self.y) * across + (px + rx - self.x);
+                f(
+                    self.samples.index(px, py, 0),
+                    self.samples.pattern(px, py) * offsets + offset,
+                );
+            }
+        }
+    }
+
+    /// Calls `add` with each pixel's first cell, each sample's cell from that one, and the
+    /// samples that count with their weights.
+    #[inline(always)]
+    fn each(&self, mut add: impl FnMut(usize, &[usize], &[(usize, f32)])) {
+        self.pixels(|base, range| {
+            let (first, end) = self.spread.ranges[range];
+            add(base, self.within, &self.spread.weights[first..end]);
+        });
     }
 }
 
@@ -264,7 +333,7 @@ mod tests {
             };
             let out = f
                 .spread(&samples.jitter)
-                .apply(&samples, &values, Rgba, [1, 1, 3, 2]);
+                .apply(&samples, &values, 4, [1, 1, 3, 2]);
             for p in out.chunks(4) {
                 for (c, want) in p.iter().zip([0.25, 0.5, 0.75, 1.0]) {
                     assert!((c - want).abs() < 1e-5, "{kind:?}: {p:?}");
