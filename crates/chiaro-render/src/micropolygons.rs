@@ -93,15 +93,20 @@ impl ShadedGrid {
                     [corners[q].z, c[0], c[1], c[2]]
                 });
                 let planes = quad.planes(&values);
-                let outline = Outline::new(&corners);
+                let outline =
+                    (columns.len() * rows.len() > OUTLINED).then(|| Outline::new(&corners));
                 for cy in rows {
-                    let (ya, yb) = samples.rows_y(cy);
-                    let Some((xa, xb)) = outline.across(ya, yb) else {
-                        continue;
+                    let (first, last) = match &outline {
+                        None => (columns.start, columns.end),
+                        Some(outline) => {
+                            let (ya, yb) = samples.rows_y(cy);
+                            let Some((xa, xb)) = outline.across(ya, yb) else {
+                                continue;
+                            };
+                            let cells = samples.columns(xa, xb);
+                            (cells.start.max(columns.start), cells.end.min(columns.end))
+                        }
                     };
-                    let cells = samples.columns(xa, xb);
-                    let first = cells.start.max(columns.start);
-                    let last = cells.end.min(columns.end);
                     for cell in cy * row + first..cy * row + last.max(first) {
                         let (sx, sy) = samples.at(cell);
                         let Some((t, l0, l1)) = quad.locate(sx, sy) else {
@@ -149,6 +154,11 @@ impl ShadedGrid {
         }
     }
 }
+
+/// Cells a micropolygon's bound must span before its outline is worked out to skip those
+/// outside it: for one about a pixel in size (a few dozen cells) testing every cell of the
+/// bound is cheaper than finding, band by band, where the outline lies.
+const OUTLINED: usize = 64;
 
 /// The lesser of two numbers, in one instruction: unlike `f32::min` it does not look for
 /// NaN, which raster positions never are once a grid is seen.
