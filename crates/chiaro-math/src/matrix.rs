@@ -120,13 +120,16 @@ impl Matrix4 {
     }
 
     /// `p · M` with the homogeneous divide.
+    #[inline]
     pub fn transform_point(&self, p: Point3) -> Point3 {
         let (x, y, z) = (f64::from(p.x), f64::from(p.y), f64::from(p.z));
         let m = &self.m;
         let r: [f64; 4] =
             std::array::from_fn(|j| x * m[0][j] + y * m[1][j] + z * m[2][j] + m[3][j]);
-        let w = if r[3] != 0.0 { r[3] } else { 1.0 };
-        Point3::new((r[0] / w) as f32, (r[1] / w) as f32, (r[2] / w) as f32)
+        // One division, not three: the products differ from the quotients by an f64
+        // rounding, far below what the f32 result keeps.
+        let inv = if r[3] != 0.0 { 1.0 / r[3] } else { 1.0 };
+        Point3::new((r[0] * inv) as f32, (r[1] * inv) as f32, (r[2] * inv) as f32)
     }
 
     /// `v · M` without translation.
