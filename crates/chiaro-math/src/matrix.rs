@@ -129,7 +129,11 @@ impl Matrix4 {
         // One division, not three: the products differ from the quotients by an f64
         // rounding, far below what the f32 result keeps.
         let inv = if r[3] != 0.0 { 1.0 / r[3] } else { 1.0 };
-        Point3::new((r[0] * inv) as f32, (r[1] * inv) as f32, (r[2] * inv) as f32)
+        Point3::new(
+            (r[0] * inv) as f32,
+            (r[1] * inv) as f32,
+            (r[2] * inv) as f32,
+        )
     }
 
     /// `v · M` without translation.

@@ -139,24 +139,25 @@ fn face_vars(vars: &[Var<'_>], face: &Face) -> Vec<PrimVar> {
 /// `dPdu × dPdv` turns as its corners do.
 fn polygon(
     p: &[f32],
-    (verts, loops): (&[usize], &[usize]),
+    (verts, loops): (&[i32], &[i32]),
     (face, first): (usize, usize),
     vars: &[Var<'_>],
-    out: &mut Vec<Described>,
+    out: &mut Pieces,
 ) {
-    let at = |k: usize| Point3::new(p[3 * verts[k]], p[3 * verts[k] + 1], p[3 * verts[k] + 2]);
+    let vert = |k: usize| verts[k] as usize;
+    let at = |k: usize| Point3::new(p[3 * vert(k)], p[3 * vert(k) + 1], p[3 * vert(k) + 2]);
     let mut add = |k: [usize; 4]| {
         let face = Face {
             number: face,
-            corners: k.map(|i| verts[i]),
+            corners: k.map(vert),
             positions: k.map(|i| first + i),
             cubic: None,
         };
-        out.push((
+        out.add(
             Surface::Bilinear { corners: k.map(at) },
             face_vars(vars, &face),
             WHOLE,
-        ));
+        );
     };
     if loops.len() == 1 && verts.len() == 3 {
         add([0, 1, 2, 2]);
@@ -175,7 +176,8 @@ fn polygon(
         }
         return;
     }
-    for [a, b, c] in triangulate(&points, loops) {
+    let loops: Vec<usize> = loops.iter().map(|n| *n as usize).collect();
+    for [a, b, c] in triangulate(&points, &loops) {
         add([a, b, c, c]);
     }
 }
@@ -201,14 +203,12 @@ fn patch_points<const N: usize>(call: &CallRef<'_>) -> Result<[Point3; N], Strin
     }
 }
 
-/// A request's array of integers, none negative.
-fn counts(v: &ValueRef<'_>, what: &str, request: Request) -> Result<Vec<usize>, String> {
+/// A request's array of integers, none negative (so each is an index as it is: a mesh's
+/// millions of indices are not copied).
+fn counts<'a>(v: &ValueRef<'a>, what: &str, request: Request) -> Result<&'a [i32], String> {
     match v {
-        ValueRef::Ints(v) => v
-            .iter()
-            .map(|n| usize::try_from(*n))
-            .collect::<Result<_, _>>()
-            .map_err(|_| format!("`{}` has a negative {what}", request.name())),
+        ValueRef::Ints(v) if v.iter().all(|n| *n >= 0) => Ok(v),
+        ValueRef::Ints(_) => Err(format!("`{}` has a negative {what}", request.name())),
         _ => Err(format!("`{}` needs its {what}", request.name())),
     }
 }
@@ -217,20 +217,23 @@ fn counts(v: &ValueRef<'_>, what: &str, request: Request) -> Result<Vec<usize>, 
 /// whose vertices are not all in "P" is left out, as the validator reports it.
 fn points_polygons(
     p: &[f32],
-    (nloops, nverts, verts): (&[usize], &[usize], &[usize]),
+    (nloops, nverts, verts): (Option<&[i32]>, &[i32], &[i32]),
     vars: &[Var<'_>],
-    out: &mut Vec<Described>,
+    out: &mut Pieces,
 ) {
     let (mut loop_at, mut vert_at) = (0, 0);
-    for (number, n) in nloops.iter().enumerate() {
+    let faces = nloops.map_or(nverts.len(), <[i32]>::len);
+    for number in 0..faces {
+        // `PointsPolygons`: one loop a face.
+        let n = nloops.map_or(1, |l| l[number] as usize);
         let Some(loops) = nverts.get(loop_at..loop_at + n) else {
             return;
         };
-        let total = loops.iter().sum::<usize>();
+        let total = loops.iter().map(|n| *n as usize).sum::<usize>();
         let Some(face) = verts.get(vert_at..vert_at + total) else {
             return;
         };
-        if face.iter().all(|i| 3 * i + 2 < p.len()) {
+        if face.iter().all(|i| 3 * (*i as usize) + 2 < p.len()) {
             polygon(p, (face, loops), (number, vert_at), vars, out);
         }
         loop_at += n;
@@ -252,7 +255,7 @@ fn bicubic_mesh(
     call: &CallRef<'_>,
     basis: &[Basis; 2],
     vars: &[Var<'_>],
-    out: &mut Vec<Described>,
+    out: &mut Pieces,
 ) -> Result<(), String> {
     let (a, p) = (call.args, positions(call)?);
     let (ValueRef::Int(nu), ValueRef::Int(nv)) = (a[1], a[3]) else {
@@ -293,34 +296,38 @@ fn bicubic_mesh(
             ..Face::patch(number, patch.corners)
         };
         let window = mesh_window(number % pu, number / pu, pu, pv);
-        out.push((surface, face_vars(vars, &face), window));
+        out.add(surface, face_vars(vars, &face), window);
     }
     Ok(())
 }
 
 /// The surfaces a geometry request describes, bicubic patches under the current `basis`,
 /// or why it cannot be drawn.
-fn surfaces(call: &CallRef<'_>, basis: &[Basis; 2]) -> Result<Vec<Described>, String> {
+fn surfaces(call: &CallRef<'_>, basis: &[Basis; 2]) -> Result<Pieces, String> {
     let a = call.args;
     let f = |i: usize| float(&a[i]);
     let vars = vars(call);
-    let mut out = Vec::new();
+    let mut out = Pieces::default();
     match call.request {
         Request::Polygon | Request::GeneralPolygon => {
             let p = positions(call)?;
             let n = p.len() / 3;
+            let Ok(count) = i32::try_from(n) else {
+                return Err(format!("a polygon of {n} vertices is too big to draw"));
+            };
+            let verts: Vec<i32> = (0..count).collect();
+            let one = [count];
             let loops = match call.request {
                 Request::GeneralPolygon => counts(&a[0], "vertex counts", call.request)?,
-                _ => vec![n],
+                _ => &one,
             };
-            if loops.iter().sum::<usize>() != n {
+            let total = loops.iter().map(|n| *n as usize).sum::<usize>();
+            if total != n {
                 return Err(format!(
-                    "`GeneralPolygon` has {} vertices in its loops but {n} in \"P\"",
-                    loops.iter().sum::<usize>()
+                    "`GeneralPolygon` has {total} vertices in its loops but {n} in \"P\""
                 ));
             }
-            let verts: Vec<usize> = (0..n).collect();
-            polygon(p, (&verts, &loops), (0, 0), &vars, &mut out);
+            polygon(p, (&verts, loops), (0, 0), &vars, &mut out);
             return Ok(out);
         }
         Request::PointsPolygons | Request::PointsGeneralPolygons => {
@@ -329,11 +336,13 @@ fn surfaces(call: &CallRef<'_>, basis: &[Basis; 2]) -> Result<Vec<Described>, St
             let verts = counts(&a[usize::from(general) + 1], "vertex indices", call.request)?;
             let nverts = counts(&a[usize::from(general)], "vertex counts", call.request)?;
             let nloops = if general {
-                counts(&a[0], "loop counts", call.request)?
+                Some(counts(&a[0], "loop counts", call.request)?)
             } else {
-                vec![1; nverts.len()]
+                None
             };
-            points_polygons(p, (&nloops, &nverts, &verts), &vars, &mut out);
+            out.list
+                .reserve_exact(nloops.map_or(nverts.len(), <[i32]>::len));
+            points_polygons(p, (nloops, nverts, verts), &vars, &mut out);
             return Ok(out);
         }
         Request::PatchMesh if text(&a[0]) == "bicubic" => {
@@ -364,7 +373,7 @@ fn surfaces(call: &CallRef<'_>, basis: &[Basis; 2]) -> Result<Vec<Described>, St
                     let v = |q: usize| Point3::new(p[3 * q], p[3 * q + 1], p[3 * q + 2]);
                     let surface = Surface::Bilinear { corners: k.map(v) };
                     let vars = face_vars(&vars, &Face::patch(j * pu + i, k));
-                    out.push((surface, vars, mesh_window(i, j, pu, pv)));
+                    out.add(surface, vars, mesh_window(i, j, pu, pv));
                 }
             }
             return Ok(out);
@@ -394,22 +403,51 @@ fn surfaces(call: &CallRef<'_>, basis: &[Basis; 2]) -> Result<Vec<Described>, St
             ))
         }
     };
-    Ok(vec![(surface, face_vars(&vars, &face), WHOLE)])
+    out.add(surface, face_vars(&vars, &face), WHOLE);
+    Ok(out)
 }
 
 /// A primitive read in the world, waiting for `WorldEnd` with the state it was declared in.
 pub(crate) struct Queued {
     /// The whole surfaces, as pieces to plan; an object's instances share them.
-    pub pieces: Arc<[Piece]>,
+    pub pieces: Arc<Vec<Piece>>,
     pub attributes: Attributes,
     pub object_to_camera: Matrix4,
     pub surface: Instance,
     pub lights: Vec<Instance>,
 }
 
-/// A surface a request describes, its primitive variables, and the part of the request's
-/// parameter square it covers (`[u0, u1, v0, v1]`).
-type Described = (Surface, Vec<PrimVar>, [f32; 4]);
+/// The whole surfaces a request describes, as pieces to plan: made one by one as the
+/// request is read, so a mesh of a million faces is never held twice.
+#[derive(Default)]
+struct Pieces {
+    list: Vec<Piece>,
+    /// The variables of the faces that have none of their own: one list they share.
+    none: Arc<Vec<PrimVar>>,
+}
+
+impl Pieces {
+    /// A surface, its primitive variables, and the part of the request's parameter square
+    /// it covers (`[u0, u1, v0, v1]`).
+    fn add(&mut self, surface: Surface, vars: Vec<PrimVar>, window: [f32; 4]) {
+        self.list.push(Piece {
+            surface: Arc::new(surface),
+            u: [0.0, 1.0],
+            v: [0.0, 1.0],
+            window,
+            vars: if vars.is_empty() {
+                Arc::clone(&self.none)
+            } else {
+                Arc::new(vars)
+            },
+        });
+    }
+
+    /// The pieces, to be shared by the jobs planned from them and an object's instances.
+    fn shared(self) -> Arc<Vec<Piece>> {
+        Arc::new(self.list)
+    }
+}
 
 /// All of the parameter square.
 const WHOLE: [f32; 4] = [0.0, 1.0, 0.0, 1.0];
@@ -426,26 +464,6 @@ fn mesh_window(i: usize, j: usize, pu: usize, pv: usize) -> [f32; 4] {
     ]
 }
 
-/// A request's surfaces as whole pieces.
-fn pieces(surfaces: Vec<Described>) -> Arc<[Piece]> {
-    // A mesh's faces without variables of their own share one empty list.
-    let none = Arc::new(Vec::new());
-    surfaces
-        .into_iter()
-        .map(|(surface, vars, window)| Piece {
-            surface: Arc::new(surface),
-            u: [0.0, 1.0],
-            v: [0.0, 1.0],
-            window,
-            vars: if vars.is_empty() {
-                Arc::clone(&none)
-            } else {
-                Arc::new(vars)
-            },
-        })
-        .collect()
-}
-
 impl Renderer {
     /// Draws a geometry request, or records it into the object being defined, or reports
     /// why it cannot.
@@ -460,7 +478,7 @@ impl Renderer {
         let transform = self.state.transform;
         if let Some(parts) = self.objects.recording() {
             parts.push(Part {
-                pieces: pieces(surfaces),
+                pieces: surfaces.shared(),
                 transform,
             });
             return;
@@ -469,12 +487,12 @@ impl Renderer {
             return;
         }
         let object_to_camera = self.state.object_to_camera();
-        self.queue(ctx, vec![(pieces(surfaces), object_to_camera)]);
+        self.queue(ctx, vec![(surfaces.shared(), object_to_camera)]);
     }
 
     /// Queues surfaces, each with its object-to-camera matrix, under the current
     /// attributes, surface shader and lights.
-    pub(crate) fn queue(&mut self, ctx: &mut Ctx<'_>, placed: Vec<(Arc<[Piece]>, Matrix4)>) {
+    pub(crate) fn queue(&mut self, ctx: &mut Ctx<'_>, placed: Vec<(Arc<Vec<Piece>>, Matrix4)>) {
         if self.camera.is_none() || placed.is_empty() {
             return;
         }

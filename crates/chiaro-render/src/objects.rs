@@ -16,7 +16,7 @@ use crate::scene::Renderer;
 /// The surfaces of one geometry request of an object, with the transformation from the
 /// space it was declared in to the object's own.
 pub(crate) struct Part {
-    pub pieces: Arc<[Piece]>,
+    pub pieces: Arc<Vec<Piece>>,
     pub transform: Matrix4,
 }
 

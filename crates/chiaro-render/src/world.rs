@@ -69,7 +69,7 @@ impl Renderer {
         }
         // The pieces leave the queue, to be let go once planned into jobs (but for those an
         // object keeps).
-        let pieces: Vec<Arc<[Piece]>> = queued
+        let pieces: Vec<Arc<Vec<Piece>>> = queued
             .iter_mut()
             .map(|q| std::mem::take(&mut q.pieces))
             .collect();
