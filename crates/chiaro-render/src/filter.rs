@@ -153,7 +153,7 @@ impl Spread {
         let mut out = vec![0.0; width * height * 4];
         self.each_pixel(samples, rect, |at, sources| {
             let mut sum = [[0.0f32; 4]; 2];
-            sources.each(|base, within, weights| {
+            let total = sources.each(|base, within, weights| {
                 let mut pairs = weights.chunks_exact(2);
                 for pair in &mut pairs {
                     for (acc, &(k, w)) in sum.iter_mut().zip(pair) {
@@ -170,8 +170,10 @@ impl Spread {
                     }
                 }
             });
-            for q in 0..4 {
-                out[at * 4 + q] = (sum[0][q] + sum[1][q]) / sources.total;
+            if total != 0.0 {
+                for q in 0..4 {
+                    out[at * 4 + q] = (sum[0][q] + sum[1][q]) / total;
+                }
             }
         });
         out
@@ -191,7 +193,7 @@ impl Spread {
         let mut sum = vec![0.0f32; stride];
         self.each_pixel(samples, rect, |at, sources| {
             sum.fill(0.0);
-            sources.each(|base, within, weights| {
+            let total = sources.each(|base, within, weights| {
                 for &(k, w) in weights {
                     let cell = base + within[k];
                     let v = &values[cell * stride..(cell + 1) * stride];
@@ -200,15 +202,17 @@ impl Spread {
                     }
                 }
             });
-            for (o, acc) in out[at * stride..(at + 1) * stride].iter_mut().zip(&sum) {
-                *o = acc / sources.total;
+            if total != 0.0 {
+                for (o, acc) in out[at * stride..(at + 1) * stride].iter_mut().zip(&sum) {
+                    *o = acc / total;
+                }
             }
         });
         out
     }
 
-    /// Calls `pixel` for each pixel of `rect` that some sample reaches, with its index in
-    /// the rectangle and its sources.
+    /// Calls `pixel` for each pixel of `rect`, with its index in the rectangle and its
+    /// sources.
     #[inline(always)]
     fn each_pixel(
         &self,
@@ -226,7 +230,7 @@ impl Spread {
             .collect();
         for y in y0..y0 + height {
             for x in x0..x0 + width {
-                let mut sources = Sources {
+                let sources = Sources {
                     spread: self,
                     samples,
                     within: &within,
@@ -234,14 +238,8 @@ impl Spread {
                     y,
                     columns: x.saturating_sub(rx).max(ax)..(x + rx + 1).min(bx),
                     rows: y.saturating_sub(ry).max(ay)..(y + ry + 1).min(by),
-                    total: 0.0,
                 };
-                let mut total = 0.0;
-                sources.pixels(|_, range| total += self.sums[range]);
-                sources.total = total;
-                if sources.total != 0.0 {
-                    pixel((y - y0) * width + (x - x0), &sources);
-                }
+                pixel((y - y0) * width + (x - x0), &sources);
             }
         }
     }
@@ -257,8 +255,6 @@ struct Sources<'a> {
     y: usize,
     columns: Range<usize>,
     rows: Range<usize>,
-    /// The sum of their weights.
-    total: f32,
 }
 
 impl Sources<'_> {
@@ -281,13 +277,17 @@ impl Sources<'_> {
     }
 
     /// Calls `add` with each pixel's first cell, each sample's cell from that one, and the
-    /// samples that count with their weights.
+    /// samples that count with their weights; gives the sum of all the weights (0 where no
+    /// sample reaches).
     #[inline(always)]
-    fn each(&self, mut add: impl FnMut(usize, &[usize], &[(usize, f32)])) {
+    fn each(&self, mut add: impl FnMut(usize, &[usize], &[(usize, f32)])) -> f32 {
+        let mut total = 0.0;
         self.pixels(|base, range| {
             let (first, end) = self.spread.ranges[range];
             add(base, self.within, &self.spread.weights[first..end]);
+            total += self.spread.sums[range];
         });
+        total
     }
 }
 

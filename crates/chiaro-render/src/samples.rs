@@ -441,24 +441,28 @@ impl Samples {
     pub fn resolve(&mut self) -> (Vec<[f32; 4]>, Vec<f32>) {
         let ch = self.channels;
         let count = self.count;
-        let mut extra = vec![0.0f32; count * ch];
-        let mut colours = Vec::with_capacity(count);
-        for cell in 0..count {
-            let (z, opaque) = (self.depth[cell], &self.opaque[cell]);
-            if self.layered[cell] || !z.is_finite() {
-                // Nothing there, or layers composited below.
-                colours.push([0.0; 4]);
-                continue;
+        // Every cell as its opaque surface shows it (the layered ones are done again
+        // below), in a loop without a branch but whether anything is there.
+        let mut colours = vec![[0.0f32; 4]; count];
+        for ((out, z), opaque) in colours.iter_mut().zip(&self.depth).zip(&self.opaque) {
+            if *z < f32::INFINITY {
+                let o = opaque.opacity;
+                *out = [
+                    opaque.color[0],
+                    opaque.color[1],
+                    opaque.color[2],
+                    (o[0] + o[1] + o[2]) / 3.0,
+                ];
             }
-            extra[cell * ch..(cell + 1) * ch]
-                .copy_from_slice(&self.opaque_extra[cell * ch..(cell + 1) * ch]);
-            let o = opaque.opacity;
-            colours.push([
-                opaque.color[0],
-                opaque.color[1],
-                opaque.color[2],
-                (o[0] + o[1] + o[2]) / 3.0,
-            ]);
+        }
+        let mut extra = vec![0.0f32; count * ch];
+        if ch > 0 {
+            for (cell, z) in self.depth[..count].iter().enumerate() {
+                if *z < f32::INFINITY && !self.layered[cell] {
+                    extra[cell * ch..(cell + 1) * ch]
+                        .copy_from_slice(&self.opaque_extra[cell * ch..(cell + 1) * ch]);
+                }
+            }
         }
         for &cell in &self.touched {
             let (z, opaque) = (self.depth[cell], &self.opaque[cell]);
