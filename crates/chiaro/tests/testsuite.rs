@@ -199,6 +199,66 @@ fn a_constant_disk_covers_its_area() {
     assert!((centre[0] - 0.2).abs() < 1e-6 && (centre[2] - 0.8).abs() < 1e-6 && centre[3] == 1.0);
 }
 
+/// The mean alpha of each column of a picture.
+fn column_alpha(w: usize, h: usize, px: &[[f32; 4]]) -> Vec<f32> {
+    (0..w)
+        .map(|x| (0..h).map(|y| px[y * w + x][3]).sum::<f32>() / h as f32)
+        .collect()
+}
+
+/// A vertical edge at raster x = 32.3: a pixel's alpha is the part of its filter's weight
+/// the plane covers. With a 1 × 1 box and 4 × 4 samples, pixel 32 has its first column of
+/// samples covered and each of the second's covered with chance 0.2: alpha is between 4/16
+/// and 8/16, and the mean down its 64 rows within 0.025 (four standard deviations) of 0.3.
+/// Under the 2 × 2 gaussian the mean of a column is the gaussian's integral over the
+/// covered part of its support (worked out here by the midpoint rule) within the same
+/// tolerance; columns the support does not reach the edge from are exactly 1 or 0.
+#[test]
+fn alpha_on_an_edge_is_the_part_of_the_filter_the_surface_covers() {
+    let out = render("reyes/edge");
+    let (w, h, px) = read_float_tiff(&out.join("edge_box.tif"));
+    let mean = column_alpha(w, h, &px);
+    for (x, m) in mean.iter().enumerate() {
+        let want = match x {
+            0..=31 => 1.0,
+            32 => 0.3,
+            _ => 0.0,
+        };
+        let tolerance = if x == 32 { 0.025 } else { 0.0 };
+        assert!(
+            (m - want).abs() <= tolerance,
+            "box: column {x} has alpha {m}, not {want}"
+        );
+    }
+    for y in 0..h {
+        let a = px[y * w + 32][3];
+        assert!(
+            (0.25..=0.5).contains(&a),
+            "box: pixel (32, {y}) has alpha {a}"
+        );
+    }
+    let (w, h, px) = read_float_tiff(&out.join("edge_gaussian.tif"));
+    let g = |t: f64| (-2.0 * t * t).exp();
+    let integral = |a: f64, b: f64| {
+        let n = 10_000;
+        (0..n)
+            .map(|i| g(a + (b - a) * (i as f64 + 0.5) / n as f64))
+            .sum::<f64>()
+            * (b - a)
+            / n as f64
+    };
+    for (x, m) in column_alpha(w, h, &px).iter().enumerate() {
+        // The edge from the pixel's centre, in pixels.
+        let edge = 32.3 - (x as f64 + 0.5);
+        let want = (integral(-1.0, edge.clamp(-1.0, 1.0)) / integral(-1.0, 1.0)) as f32;
+        let tolerance = if edge.abs() < 1.0 { 0.025 } else { 1e-5 };
+        assert!(
+            (m - want).abs() <= tolerance,
+            "gaussian: column {x} has alpha {m}, not {want}"
+        );
+    }
+}
+
 /// Writes 8-bit RGBA pixels as a PNG (the form references are kept in), holding the TIFF's
 /// premultiplied values as they are, so a viewer shows partly covered pixels darker.
 fn write_png(path: &Path, w: usize, h: usize, px: &[[f32; 4]]) {
