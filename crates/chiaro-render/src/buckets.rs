@@ -24,8 +24,6 @@ use crate::samples::{Jitter, Samples};
 /// What a frame's buckets need to know.
 #[derive(Clone, Copy, Debug)]
 pub struct Frame {
-    pub width: usize,
-    pub height: usize,
     /// Samples per pixel across and down.
     pub samples: (usize, usize),
     pub filter: Filter,
@@ -64,7 +62,7 @@ fn depths(samples: &Samples, [x0, y0, width, height]: [usize; 4]) -> Vec<f32> {
     for y in y0..y0 + height {
         for x in x0..x0 + width {
             let z = (0..samples.per_pixel())
-                .map(|k| samples.nearest(samples.index(x, y, k)))
+                .map(|k| samples.nearest(samples.index(x as isize, y as isize, k)))
                 .fold(f32::INFINITY, f32::min);
             out.push(if z.is_finite() { z } else { f32::MAX });
         }
@@ -119,7 +117,7 @@ pub fn render(
     shade: &(dyn Fn(usize) -> Option<ShadedGrid> + Sync),
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
 ) -> Pixels {
-    let (w, h, size) = (frame.width, frame.height, frame.bucket.max(1));
+    let size = frame.bucket.max(1);
     let [cx0, cy0, cx1, cy1] = frame.crop;
     let (cw, chh) = (cx1 - cx0, cy1 - cy0);
     let (nbx, nby) = (cw.div_ceil(size), chh.div_ceil(size));
@@ -174,9 +172,11 @@ pub fn render(
             |samples, b| {
                 let (bx, by) = (cx0 + b % nbx * size, cy0 + b / nbx * size);
                 let (bw, bh) = (size.min(cx1 - bx), size.min(cy1 - by));
-                let (sx0, sy0) = (bx.saturating_sub(rx), by.saturating_sub(ry));
-                let (sx1, sy1) = ((bx + bw + rx).min(w), (by + bh + ry).min(h));
-                // The samples the bucket's pixels' filters reach (and their own, for depth).
+                // The samples the bucket's pixels' filters reach (and their own, for depth),
+                // beyond the image's edges too: an edge pixel's filter is whole.
+                let (rx, ry) = (rx as isize, ry as isize);
+                let (sx0, sy0) = (bx as isize - rx, by as isize - ry);
+                let (sw, sh) = ((bw as isize) + 2 * rx, (bh as isize) + 2 * ry);
                 let (hx, hy) = (
                     (frame.filter.xwidth * 0.5).max(0.5),
                     (frame.filter.ywidth * 0.5).max(0.5),
@@ -187,7 +187,7 @@ pub fn render(
                     (bx + bw) as f32 - 0.5 + hx,
                     (by + bh) as f32 - 0.5 + hy,
                 ];
-                samples.reset([sx0, sy0, sx1 - sx0, sy1 - sy0], needed);
+                samples.reset([sx0, sy0, sw, sh], needed);
                 let mut farthest = f32::INFINITY;
                 for j in &bins[b] {
                     if jobs[*j].near < farthest {

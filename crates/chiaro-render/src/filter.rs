@@ -220,9 +220,9 @@ impl Spread {
         [x0, y0, width, height]: [usize; 4],
         mut pixel: impl FnMut(usize, &Sources),
     ) {
-        let (rx, ry) = self.reach;
+        let (rx, ry) = (self.reach.0 as isize, self.reach.1 as isize);
         let (ax, ay) = (samples.x0, samples.y0);
-        let (bx, by) = (ax + samples.width, ay + samples.height);
+        let (bx, by) = (ax + samples.width as isize, ay + samples.height as isize);
         // Each sample's cell from its pixel's first.
         let sx = samples.sx;
         let within: Vec<usize> = (0..sx * samples.sy)
@@ -230,14 +230,15 @@ impl Spread {
             .collect();
         for y in y0..y0 + height {
             for x in x0..x0 + width {
+                let (px, py) = (x as isize, y as isize);
                 let sources = Sources {
                     spread: self,
                     samples,
                     within: &within,
-                    x,
-                    y,
-                    columns: x.saturating_sub(rx).max(ax)..(x + rx + 1).min(bx),
-                    rows: y.saturating_sub(ry).max(ay)..(y + ry + 1).min(by),
+                    x: px,
+                    y: py,
+                    columns: (px - rx).max(ax)..(px + rx + 1).min(bx),
+                    rows: (py - ry).max(ay)..(py + ry + 1).min(by),
                 };
                 pixel((y - y0) * width + (x - x0), &sources);
             }
@@ -251,10 +252,10 @@ struct Sources<'a> {
     samples: &'a Samples,
     /// Each sample's cell from its pixel's first.
     within: &'a [usize],
-    x: usize,
-    y: usize,
-    columns: Range<usize>,
-    rows: Range<usize>,
+    x: isize,
+    y: isize,
+    columns: Range<isize>,
+    rows: Range<isize>,
 }
 
 impl Sources<'_> {
@@ -267,7 +268,8 @@ impl Sources<'_> {
         let offsets = across * (2 * ry + 1);
         for py in self.rows.clone() {
             for px in self.columns.clone() {
-                let offset = (py + ry - self.y) * across + (px + rx - self.x);
+                let offset = (py - self.y + ry as isize) as usize * across
+                    + (px - self.x + rx as isize) as usize;
                 f(
                     self.samples.index(px, py, 0),
                     self.samples.pattern(px, py) * offsets + offset,

@@ -85,16 +85,20 @@ pub struct Planner<'a> {
     pub camera: &'a Camera,
     /// `Option "limits" "gridsize"`: the most points a grid may have.
     pub grid_size: usize,
+    /// How far beyond the image the pixel filter reaches, in pixels across and down:
+    /// surfaces just outside still reach the edge pixels.
+    pub margin: (f32, f32),
     pub jobs: Vec<Job>,
     /// The batch of one-micropolygon pieces being filled.
     batch: Option<Job>,
 }
 
 impl<'a> Planner<'a> {
-    pub fn new(camera: &'a Camera, grid_size: usize) -> Planner<'a> {
+    pub fn new(camera: &'a Camera, grid_size: usize, margin: (f32, f32)) -> Planner<'a> {
         Planner {
             camera,
             grid_size,
+            margin,
             jobs: Vec::new(),
             batch: None,
         }
@@ -137,7 +141,8 @@ impl<'a> Planner<'a> {
             r.union_point(self.camera.to_raster(*c))
         });
         let (w, h) = (self.camera.xres as f32, self.camera.yres as f32);
-        if r.max.x >= 0.0 && r.min.x <= w && r.max.y >= 0.0 && r.min.y <= h {
+        let (mx, my) = self.margin;
+        if r.max.x >= -mx && r.min.x <= w + mx && r.max.y >= -my && r.min.y <= h + my {
             Screen::Seen([r.min.x, r.min.y, r.max.x, r.max.y])
         } else {
             Screen::Hidden

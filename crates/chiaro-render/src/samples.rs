@@ -27,9 +27,11 @@ pub struct Fragment {
 /// The samples of a rectangle of pixels (a bucket with the margin its filter reaches).
 #[derive(Clone, Debug)]
 pub struct Samples {
-    /// The first pixel of the rectangle, in the image.
-    pub x0: usize,
-    pub y0: usize,
+    /// The first pixel of the rectangle: beyond the image's left or top edge where the
+    /// filter of the pixels on that edge reaches past it (as PRMan and Aqsis sample, so an
+    /// edge pixel's filter is whole and a surface ending at the edge is half its weight).
+    pub x0: isize,
+    pub y0: isize,
     pub width: usize,
     pub height: usize,
     /// Samples per pixel across and down.
@@ -157,7 +159,7 @@ impl Jitter {
 
     /// The pattern pixel `(x, y)` takes.
     #[inline]
-    pub fn pattern(x: usize, y: usize) -> usize {
+    pub fn pattern(x: isize, y: isize) -> usize {
         (hash(x as u64, y as u64, 0, 2) * PATTERNS as f32) as usize % PATTERNS
     }
 
@@ -171,14 +173,13 @@ impl Jitter {
 impl Samples {
     /// Samples of a rectangle with `channels` floats of variables per surface besides its
     /// colour.
-    pub fn new(rect: [usize; 4], sx: usize, sy: usize, channels: usize) -> Samples {
-        let [x0, y0, width, height] = rect;
+    pub fn new(rect: [isize; 4], sx: usize, sy: usize, channels: usize) -> Samples {
         let jitter = Jitter::new(sx, sy);
         let mut samples = Samples {
-            x0,
-            y0,
-            width,
-            height,
+            x0: 0,
+            y0: 0,
+            width: 0,
+            height: 0,
             sx: jitter.sx,
             sy: jitter.sy,
             jitter,
@@ -203,34 +204,33 @@ impl Samples {
             },
             row_y: Vec::new(),
         };
-        samples.reset(
-            [x0, y0, width, height],
-            [f32::MIN, f32::MIN, f32::MAX, f32::MAX],
-        );
+        samples.reset(rect, [f32::MIN, f32::MIN, f32::MAX, f32::MAX]);
         samples
     }
 
     /// Empties the samples and moves them to another rectangle, keeping the memory: a
     /// thread reuses one buffer for all the buckets it renders. Only samples inside the
-    /// raster rectangle `needed` are taken.
-    pub fn reset(&mut self, [x0, y0, width, height]: [usize; 4], needed: [f32; 4]) {
+    /// raster rectangle `needed` are taken. `rect` is the first pixel and the size.
+    pub fn reset(&mut self, rect: [isize; 4], needed: [f32; 4]) {
+        let [x0, y0] = [rect[0], rect[1]];
+        let [width, height] = [rect[2].max(0) as usize, rect[3].max(0) as usize];
         self.needed = needed;
         let (sx, sy) = (self.sx, self.sy);
         let count = width * height * sx * sy;
         (self.x0, self.y0, self.width, self.height) = (x0, y0, width, height);
         self.positions.resize(count, (0.0, 0.0));
         self.patterns.clear();
-        for y in y0..y0 + height {
+        for y in y0..y0 + height as isize {
             self.patterns
-                .extend((x0..x0 + width).map(|x| Jitter::pattern(x, y)));
+                .extend((x0..x0 + width as isize).map(|x| Jitter::pattern(x, y)));
         }
         // Row by row of cells, so no cell index needs a division.
         let mut cells = self.positions.iter_mut();
         for (py, line) in self.patterns.chunks_exact(width.max(1)).enumerate() {
-            let y = (y0 + py) as f32;
+            let y = (y0 + py as isize) as f32;
             for j in 0..sy {
                 for (px, &p) in line.iter().enumerate() {
-                    let x = (x0 + px) as f32;
+                    let x = (x0 + px as isize) as f32;
                     let offsets = &self.jitter.offsets[(p * sy + j) * sx..(p * sy + j + 1) * sx];
                     // Offsets first: `zip` asks its first iterator first, so no cell is
                     // taken once the offsets run out.
@@ -286,15 +286,16 @@ impl Samples {
         self.uncovered = columns.len() * rows.len();
     }
 
-    /// The cell of sample `k` of pixel `(x, y)` of the image (inside the rectangle).
-    pub fn index(&self, x: usize, y: usize, k: usize) -> usize {
+    /// The cell of sample `k` of pixel `(x, y)` (inside the rectangle).
+    pub fn index(&self, x: isize, y: isize, k: usize) -> usize {
         let (i, j) = (k % self.sx, k / self.sx);
-        ((y - self.y0) * self.sy + j) * self.width * self.sx + (x - self.x0) * self.sx + i
+        let (x, y) = ((x - self.x0) as usize, (y - self.y0) as usize);
+        (y * self.sy + j) * self.width * self.sx + x * self.sx + i
     }
 
     /// The raster position of sample `k` of pixel `(x, y)` (inside the rectangle): one
     /// jittered point in each cell of an `sx × sy` grid over the pixel.
-    pub fn position(&self, x: usize, y: usize, k: usize) -> (f32, f32) {
+    pub fn position(&self, x: isize, y: isize, k: usize) -> (f32, f32) {
         self.positions[self.index(x, y, k)]
     }
 
@@ -304,10 +305,10 @@ impl Samples {
         self.positions[cell]
     }
 
-    /// The pattern of pixel `(x, y)` of the image (inside the rectangle).
+    /// The pattern of pixel `(x, y)` (inside the rectangle).
     #[inline]
-    pub fn pattern(&self, x: usize, y: usize) -> usize {
-        self.patterns[(y - self.y0) * self.width + (x - self.x0)]
+    pub fn pattern(&self, x: isize, y: isize) -> usize {
+        self.patterns[(y - self.y0) as usize * self.width + (x - self.x0) as usize]
     }
 
     /// Samples per pixel.

@@ -93,7 +93,8 @@ impl Renderer {
         let planned: Vec<Vec<Job>> = work
             .par_iter()
             .map(|(i, run)| {
-                let mut planner = Planner::new(&camera, options.grid_size);
+                let margin = (options.filter.xwidth * 0.5, options.filter.ywidth * 0.5);
+                let mut planner = Planner::new(&camera, options.grid_size, margin);
                 for piece in run.iter() {
                     planner.plan(*i, &prims[*i], piece.clone());
                 }
@@ -143,8 +144,6 @@ impl Renderer {
             grid
         };
         let frame = Frame {
-            width: options.camera.xres,
-            height: options.camera.yres,
             samples: options.pixel_samples,
             filter: options.filter,
             bucket: options.bucket_size,

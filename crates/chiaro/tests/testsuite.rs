@@ -212,7 +212,9 @@ fn column_alpha(w: usize, h: usize, px: &[[f32; 4]]) -> Vec<f32> {
 /// and 8/16, and the mean down its 64 rows within 0.025 (four standard deviations) of 0.3.
 /// Under the 2 × 2 gaussian the mean of a column is the gaussian's integral over the
 /// covered part of its support (worked out here by the midpoint rule) within the same
-/// tolerance; columns the support does not reach the edge from are exactly 1 or 0.
+/// tolerance; columns the support does not reach the edge from are exactly 1 or 0. A plane
+/// that ends at the image's edges leaves its edge pixels the part of the filter inside the
+/// image (samples are taken beyond it, as PRMan and Aqsis take them).
 #[test]
 fn alpha_on_an_edge_is_the_part_of_the_filter_the_surface_covers() {
     let out = render("reyes/edge");
@@ -257,6 +259,26 @@ fn alpha_on_an_edge_is_the_part_of_the_filter_the_surface_covers() {
             "gaussian: column {x} has alpha {m}, not {want}"
         );
     }
+    let (w, h, px) = read_float_tiff(&out.join("edge_border.tif"));
+    let inside = (integral(-0.5, 1.0) / integral(-1.0, 1.0)) as f32;
+    let mean = |pixels: &mut dyn Iterator<Item = (usize, usize)>| {
+        let alphas: Vec<f32> = pixels.map(|(x, y)| px[y * w + x][3]).collect();
+        alphas.iter().sum::<f32>() / alphas.len() as f32
+    };
+    for (side, m) in [
+        ("left", mean(&mut (1..h - 1).map(|y| (0, y)))),
+        ("right", mean(&mut (1..h - 1).map(|y| (w - 1, y)))),
+        ("top", mean(&mut (1..w - 1).map(|x| (x, 0)))),
+        ("bottom", mean(&mut (1..w - 1).map(|x| (x, h - 1)))),
+    ] {
+        assert!(
+            (m - inside).abs() <= 0.025,
+            "border: the {side} edge has alpha {m}, not {inside}"
+        );
+    }
+    assert!(
+        (mean(&mut (1..h - 1).flat_map(|y| (1..w - 1).map(move |x| (x, y)))) - 1.0).abs() < 1e-5
+    );
 }
 
 /// Writes 8-bit RGBA pixels as a PNG (the form references are kept in), holding the TIFF's
