@@ -19,7 +19,8 @@ pub struct ShadedGrid {
     pub seen: Vec<bool>,
     /// `ShadingInterpolation "constant"`: a micropolygon takes its first corner's colour.
     pub constant: bool,
-    /// `Matte 1`: it hides what is behind it and shows nothing itself (colour and alpha 0).
+    /// `Matte 1`: it hides what is behind it as far as its opacity does, and shows nothing
+    /// itself (colour and alpha 0).
     pub matte: bool,
     /// `[x0, y0, x1, y1]` in raster space (empty when nothing can be seen).
     pub bound: [f32; 4],
@@ -118,27 +119,28 @@ impl ShadedGrid {
                         if z >= samples.nearest(cell) {
                             continue;
                         }
-                        if self.matte {
-                            samples.hold(cell, z);
-                            continue;
-                        }
                         let color = [v[1], v[2], v[3]];
-                        if opaque && plain {
+                        if opaque && plain && !self.matte {
                             samples.cover(cell, z, color);
                             continue;
                         }
                         let weights = Quad::weights(t, l0, l1);
                         let f = Fragment {
                             z,
-                            color,
+                            color: if self.matte { [0.0; 3] } else { color },
                             opacity: if opaque {
                                 [1.0; 3]
                             } else {
                                 blend(&opacity, weights)
                             },
                             extra: 0,
+                            matte: self.matte,
                         };
                         if let Some(slot) = samples.add(cell, f) {
+                            if self.matte {
+                                slot.fill(0.0);
+                                continue;
+                            }
                             for (c, value) in slot.iter_mut().enumerate() {
                                 let plane = &self.aov[c * n..(c + 1) * n];
                                 *value = if self.constant {

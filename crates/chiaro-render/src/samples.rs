@@ -22,6 +22,9 @@ pub struct Fragment {
     pub opacity: [f32; 3],
     /// Where a fragment that lets light through keeps the displays' variables.
     pub extra: u32,
+    /// A matte object's (RI spec `Matte`): it hides what is behind it as its opacity says
+    /// and adds neither colour nor alpha nor variables, a hole to composite into.
+    pub matte: bool,
 }
 
 /// The samples of a rectangle of pixels (a bucket with the margin its filter reaches).
@@ -117,6 +120,7 @@ const NOTHING: Fragment = Fragment {
     color: [0.0; 3],
     opacity: [0.0; 3],
     extra: 0,
+    matte: false,
 };
 
 /// Jittered patterns a pixel can take: enough that neighbouring pixels rarely repeat one.
@@ -393,22 +397,9 @@ impl Samples {
             color,
             opacity: [1.0; 3],
             extra: 0,
+            matte: false,
         };
         self.set_depth(cell, z);
-    }
-
-    /// Records a matte surface nearer than the cell's nearest: it hides what is behind it
-    /// and adds neither colour nor alpha (RI spec `Matte`).
-    #[inline]
-    pub fn hold(&mut self, cell: usize, z: f32) {
-        self.opaque[cell] = Fragment {
-            z,
-            color: [0.0; 3],
-            opacity: [0.0; 3],
-            extra: 0,
-        };
-        self.set_depth(cell, z);
-        self.opaque_extra[cell * self.channels..(cell + 1) * self.channels].fill(0.0);
     }
 
     /// Records a surface at a cell (one the cell's nearest opaque surface hides is
@@ -446,7 +437,7 @@ impl Samples {
         // below), in a loop without a branch but whether anything is there.
         let mut colours = vec![[0.0f32; 4]; count];
         for ((out, z), opaque) in colours.iter_mut().zip(&self.depth).zip(&self.opaque) {
-            if *z < f32::INFINITY {
+            if *z < f32::INFINITY && !opaque.matte {
                 let o = opaque.opacity;
                 *out = [
                     opaque.color[0],
@@ -471,19 +462,26 @@ impl Samples {
             let frags = &mut self.fragments[cell];
             frags.retain(|f| f.z < z);
             frags.sort_by(|a, b| a.z.total_cmp(&b.z));
-            let (mut c, mut a) = ([0.0f32; 3], [0.0f32; 3]);
+            // Colour, alpha and what still comes through, per channel: a matte fragment
+            // only lessens the last.
+            let (mut c, mut a, mut t) = ([0.0f32; 3], [0.0f32; 3], [1.0f32; 3]);
             let mut through = 1.0f32;
             let mut over = |f: &Fragment, values: &[f32]| {
                 for k in 0..3 {
-                    c[k] += (1.0 - a[k]) * f.color[k];
-                    a[k] += (1.0 - a[k]) * f.opacity[k];
+                    if !f.matte {
+                        c[k] += t[k] * f.color[k];
+                        a[k] += t[k] * f.opacity[k];
+                    }
+                    t[k] *= 1.0 - f.opacity[k];
                 }
-                let alpha = (f.opacity[0] + f.opacity[1] + f.opacity[2]) / 3.0;
-                for (o, v) in out.iter_mut().zip(values) {
-                    *o += through * alpha.min(1.0) * v;
+                let alpha = ((f.opacity[0] + f.opacity[1] + f.opacity[2]) / 3.0).min(1.0);
+                if !f.matte {
+                    for (o, v) in out.iter_mut().zip(values) {
+                        *o += through * alpha * v;
+                    }
                 }
-                through *= 1.0 - alpha.min(1.0);
-                a.iter().all(|x| *x >= 1.0)
+                through *= 1.0 - alpha;
+                t.iter().all(|x| *x <= 0.0)
             };
             let arena = &self.arena;
             let done = frags.iter().any(|f| {
@@ -543,6 +541,7 @@ mod tests {
             color: [c * 0.5; 3],
             opacity: [0.5; 3],
             extra: 0,
+            matte: false,
         };
         s.add(0, half(3.0, 1.0));
         s.add(0, half(1.0, 0.0));
@@ -553,6 +552,7 @@ mod tests {
                 color: [0.2; 3],
                 opacity: [1.0; 3],
                 extra: 0,
+                matte: false,
             },
         );
         // Black half-covering in front, white half behind, then an opaque grey.

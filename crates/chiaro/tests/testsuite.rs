@@ -538,6 +538,35 @@ fn a_matte_object_cuts_a_hole_of_colour_and_alpha() {
     }
 }
 
+/// Where the half-transparent matte disk is, half of the red comes through and the disk
+/// adds nothing; the half-transparent green over the left half composites over both.
+#[test]
+fn a_half_transparent_matte_object_lets_half_through_and_adds_nothing() {
+    let (w, h, px) = read_float_tiff(&render("reyes/matte_half").join("matte_half.tif"));
+    let mut checked = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let (cx, cy) = (x as f32 + 0.5 - 20.0, y as f32 + 0.5 - 20.0);
+            let r = (cx * cx + cy * cy).sqrt();
+            let left = x < 20;
+            let want = match (r < 9.0, r > 11.0, left) {
+                (true, _, false) => [0.5, 0.0, 0.0, 0.5],
+                (true, _, true) => [0.25, 0.5, 0.0, 0.75],
+                (_, true, false) => [1.0, 0.0, 0.0, 1.0],
+                (_, true, true) => [0.5, 0.5, 0.0, 1.0],
+                _ => continue,
+            };
+            let p = px[y * w + x];
+            assert!(
+                p.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-5),
+                "{x},{y}: {p:?}, not {want:?}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 1200, "{checked}");
+}
+
 #[test]
 fn a_displacement_beyond_its_bound_is_reported_once() {
     let dir = suite("reyes/bound_exceeded");
