@@ -31,8 +31,9 @@ pub struct Fragment {
 #[derive(Clone, Debug)]
 pub struct Samples {
     /// The first pixel of the rectangle: beyond the image's left or top edge where the
-    /// filter of the pixels on that edge reaches past it (as PRMan and Aqsis sample, so an
-    /// edge pixel's filter is whole and a surface ending at the edge is half its weight).
+    /// filter of the pixels on that edge reaches past it (as PRMan and Aqsis sample), so
+    /// an edge pixel's filter is whole and a surface ending at the edge covers only its
+    /// part of it.
     pub x0: isize,
     pub y0: isize,
     pub width: usize,
