@@ -255,6 +255,16 @@ impl Renderer {
                 None => None,
             },
         };
+        // Kept for the rays to come, said once: until then they never run.
+        let on_rays = matches!(call.request, Request::Interior | Request::Exterior);
+        if on_rays && instance.is_some() && self.unrendered.insert(call.request) {
+            ctx.warning(
+                "REN0101",
+                format!(
+                    "`{request}` shaders run on traced rays, which are not traced yet: \"{name}\" is bound but does not run"
+                ),
+            );
+        }
         let a = &mut self.state.attributes;
         match call.request {
             Request::Surface => a.surface = instance,

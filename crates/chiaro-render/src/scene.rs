@@ -96,7 +96,7 @@ pub struct Renderer {
     /// Told of each bucket done: buckets done, buckets in the frame.
     pub(crate) progress: Option<Progress>,
     /// The requests reported as not rendered yet, so each is said once.
-    unrendered: std::collections::HashSet<Request>,
+    pub(crate) unrendered: std::collections::HashSet<Request>,
     /// Runtime problems of every shader run.
     pub report: Report,
 }

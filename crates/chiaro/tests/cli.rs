@@ -265,3 +265,31 @@ fn render_names_a_missing_imager_at_its_request_and_reports_geometry_it_cannot_d
     // The frame is still written, without the imager.
     assert!(dir.join("missing.tif").is_file());
 }
+
+#[test]
+fn render_says_once_that_interior_and_exterior_shaders_wait_for_rays() {
+    let scene = scratch("volumes.rib");
+    std::fs::write(
+        &scene,
+        "Display \"volumes.tif\" \"file\" \"rgba\"\nFormat 4 4 1\nWorldBegin\nInterior \"fog\"\nExterior \"fog\"\nInterior \"fog\"\nSphere 1 -1 1 360\nWorldEnd\n",
+    )
+    .unwrap();
+    let dir = scene.parent().unwrap().to_owned();
+    let o = chiaro(&[
+        "render",
+        "-o",
+        dir.to_str().unwrap(),
+        "--diagnostics",
+        "short",
+        scene.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    for (line, request) in [(4, "Interior"), (5, "Exterior")] {
+        let said = format!(
+            "volumes.rib:{line}:1: warning[REN0101]: `{request}` shaders run on traced rays, which are not traced yet"
+        );
+        assert!(err.contains(&said), "{err}");
+    }
+    assert_eq!(err.matches("REN0101").count(), 2, "{err}");
+}
