@@ -338,13 +338,37 @@ const NOT_RENDERED: &[Request] = &[
     Request::SolidBegin,
 ];
 
+/// The most samples one pixel's filter may weigh (samples per pixel times the pixels the
+/// filter reaches): the filter's table of weights (for each of the jitter patterns) and
+/// each bucket's samples grow with it, so `PixelSamples 1000 1000` or a filter hundreds of
+/// pixels wide is cut down to this, with a warning, rather than exhausting memory.
+const MOST_FILTERED: usize = 1 << 16;
+
+/// The most pixels an image may have: its pixels are held as floats until the frame is
+/// written (16 bytes each for colour and alpha), 2 GB at this size.
+const MOST_PIXELS: u64 = 1 << 27;
+
+/// How many samples a pixel's filter weighs.
+fn filtered(samples: (usize, usize), filter: &crate::filter::Filter) -> usize {
+    let (rx, ry) = filter.reach();
+    samples.0 * samples.1 * (2 * rx + 1) * (2 * ry + 1)
+}
+
 impl CallSink for Renderer {
     fn call(&mut self, ctx: &mut Ctx<'_>, call: CallRef<'_>) {
         let a = call.args;
         match call.request {
             Request::Format => {
                 let (x, y) = (int(&a[0]), int(&a[1]));
-                if x > 0 && y > 0 {
+                if x > 0 && y > 0 && x as u64 * y as u64 > MOST_PIXELS {
+                    ctx.error(
+                        "REN0037",
+                        format!(
+                            "a {x} × {y} image is more than the {MOST_PIXELS} pixels the renderer takes: the format stays {} × {}",
+                            self.options.camera.xres, self.options.camera.yres
+                        ),
+                    );
+                } else if x > 0 && y > 0 {
                     self.options.camera.xres = x as usize;
                     self.options.camera.yres = y as usize;
                 }
@@ -437,16 +461,44 @@ impl CallSink for Renderer {
             Request::ObjectInstance => self.object_instance(ctx, &a[0]),
             _ if self.graphics_state(ctx, call) => {}
             Request::PixelSamples => {
-                let n = |v: &ValueRef<'_>| float(v).round().max(1.0) as usize;
-                self.options.pixel_samples = (n(&a[0]), n(&a[1]));
+                let asked = (float(&a[0]).round().max(1.0), float(&a[1]).round().max(1.0));
+                let mut samples = (asked.0.min(256.0) as usize, asked.1.min(256.0) as usize);
+                while filtered(samples, &self.options.filter) > MOST_FILTERED && samples != (1, 1) {
+                    samples = ((samples.0 / 2).max(1), (samples.1 / 2).max(1));
+                }
+                if (samples.0 as f32, samples.1 as f32) != asked {
+                    ctx.warning(
+                        "REN0036",
+                        format!(
+                            "`PixelSamples {} {}` is more than the filter can weigh (at most {MOST_FILTERED} samples within a pixel's filter): {} × {} are taken",
+                            asked.0, asked.1, samples.0, samples.1
+                        ),
+                    );
+                }
+                self.options.pixel_samples = samples;
             }
             Request::PixelFilter => match crate::filter::FilterKind::from_name(text(&a[0])) {
                 Some(kind) => {
-                    self.options.filter = crate::filter::Filter {
+                    let asked = (float(&a[1]).max(1e-3), float(&a[2]).max(1e-3));
+                    let mut filter = crate::filter::Filter {
                         kind,
-                        xwidth: float(&a[1]).max(1e-3),
-                        ywidth: float(&a[2]).max(1e-3),
+                        xwidth: asked.0.min(256.0),
+                        ywidth: asked.1.min(256.0),
+                    };
+                    while filtered(self.options.pixel_samples, &filter) > MOST_FILTERED {
+                        filter.xwidth *= 0.5;
+                        filter.ywidth *= 0.5;
                     }
+                    if (filter.xwidth, filter.ywidth) != asked {
+                        ctx.warning(
+                            "REN0036",
+                            format!(
+                                "a {} × {} pixel filter is wider than the renderer can weigh (at most {MOST_FILTERED} samples within a pixel's filter): {} × {} is used",
+                                asked.0, asked.1, filter.xwidth, filter.ywidth
+                            ),
+                        );
+                    }
+                    self.options.filter = filter;
                 }
                 None => ctx.warning(
                     "REN0014",

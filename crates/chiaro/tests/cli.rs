@@ -293,3 +293,65 @@ fn render_says_once_that_interior_and_exterior_shaders_wait_for_rays() {
     }
     assert_eq!(err.matches("REN0101").count(), 2, "{err}");
 }
+
+#[test]
+fn render_cuts_down_sampling_that_would_exhaust_memory_and_says_so() {
+    let scene = scratch("sampling.rib");
+    std::fs::write(
+        &scene,
+        "Display \"sampling.tif\" \"file\" \"rgba\"\nFormat 8 8 1\nPixelSamples 1000 1000\nPixelFilter \"gaussian\" 1e9 300\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    )
+    .unwrap();
+    let dir = scene.parent().unwrap().to_owned();
+    let o = chiaro(&[
+        "render",
+        "-o",
+        dir.to_str().unwrap(),
+        "--diagnostics",
+        "short",
+        scene.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("sampling.rib:3:1: warning[REN0036]: `PixelSamples 1000 1000` is more than the filter can weigh")
+            && err.contains("64 × 64 are taken"),
+        "{err}"
+    );
+    assert!(
+        err.contains(
+            "sampling.rib:4:1: warning[REN0036]: a 1000000000 × 300 pixel filter is wider"
+        ) && err.contains("2 × 2 is used"),
+        "{err}"
+    );
+    assert!(dir.join("sampling.tif").is_file());
+}
+
+#[test]
+fn render_refuses_an_image_too_big_to_hold_and_renders_the_default_size() {
+    let scene = scratch("huge.rib");
+    std::fs::write(
+        &scene,
+        "Display \"huge.tif\" \"file\" \"rgba\"\nFormat 1000000 1000000 1\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    )
+    .unwrap();
+    let dir = scene.parent().unwrap().to_owned();
+    let o = chiaro(&[
+        "render",
+        "-o",
+        dir.to_str().unwrap(),
+        "--diagnostics",
+        "short",
+        scene.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("huge.rib:2:1: error[REN0037]: a 1000000 × 1000000 image is more than")
+            && err.contains("the format stays 640 × 480"),
+        "{err}"
+    );
+    assert!(
+        dir.join("huge.tif").is_file(),
+        "the frame goes on at 640 × 480"
+    );
+}
