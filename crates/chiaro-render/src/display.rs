@@ -159,6 +159,21 @@ fn write_channels(
     }
     let path = dir.join(&name);
     let temporary = path.with_extension("chiaro-partial");
+    // A display named into a folder that is not there yet (`Display "renders/0001.tif"`)
+    // gets it, rather than the frame being lost; it is said.
+    if let Some(folder) = path
+        .parent()
+        .filter(|f| !f.as_os_str().is_empty() && !f.exists())
+    {
+        if let Err(e) = std::fs::create_dir_all(folder) {
+            return Err(format!(
+                "cannot make {} for {}: {e}",
+                folder.display(),
+                path.display()
+            ));
+        }
+        notes.push(format!("made the folder {}", folder.display()));
+    }
     let result = match format {
         Format::Tiff => write_tiff(&temporary, film, q, chans),
         Format::Png => {

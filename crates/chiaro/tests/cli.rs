@@ -355,3 +355,27 @@ fn render_refuses_an_image_too_big_to_hold_and_renders_the_default_size() {
         "the frame goes on at 640 × 480"
     );
 }
+
+#[test]
+fn render_makes_the_folder_a_display_names() {
+    let scene = scratch("folder.rib");
+    std::fs::write(
+        &scene,
+        "Display \"renders/0001.tif\" \"file\" \"rgba\"\nFormat 4 4 1\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    )
+    .unwrap();
+    let dir = scene.parent().unwrap().join("folder-out");
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = chiaro(&[
+        "render",
+        "-o",
+        dir.to_str().unwrap(),
+        "--diagnostics",
+        "short",
+        scene.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(dir.join("renders/0001.tif").is_file(), "{err}");
+    assert!(err.contains("made the folder"), "{err}");
+}
