@@ -197,6 +197,14 @@ impl<'a> Planner<'a> {
         // of micropolygons each way, measured on the first piece that is wholly in view.
         // Pieces split from it halve their share, so neighbours put their points on each
         // other's edges and no crack opens between grids.
+        //
+        // A flat piece that nothing displaces is the exception: its lines of constant `u`
+        // or `v` are straight, so the points one grid puts on an edge lie on its
+        // neighbour's edge whatever either's rate, and each piece is measured for itself.
+        // A floor running from under the camera to the horizon is then diced finely only
+        // where it is near, not everywhere at its nearest part's rate.
+        let straight =
+            matches!(*whole.surface, Surface::Bilinear { .. }) && prim.displacement.is_none();
         let mut pending: Vec<Pending> = vec![(whole, 0, None)];
         // `Attribute "displacementbound"`: how far displacement may move points, grown into
         // camera space by the transformation's largest stretch.
@@ -237,7 +245,8 @@ impl<'a> Planner<'a> {
             if (su + 1) * (sv + 1) > self.grid_size && (su > 1 || sv > 1) {
                 let along_u = su >= sv;
                 let half = if along_u { (su / 2, sv) } else { (su, sv / 2) };
-                pending.extend(piece.split(along_u).map(|p| (p, splits, Some(half))));
+                let share = (!straight).then_some(half);
+                pending.extend(piece.split(along_u).map(|p| (p, splits, share)));
                 continue;
             }
             let near = b.min.z.max(self.camera.near);

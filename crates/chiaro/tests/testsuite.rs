@@ -567,6 +567,44 @@ fn a_half_transparent_matte_object_lets_half_through_and_adds_nothing() {
     assert!(checked > 1200, "{checked}");
 }
 
+/// A flat piece is measured for itself when it is split, not diced at a share of its
+/// parent's rate: the floor (its nearest part 0.2 units from the camera, hundreds of
+/// pixels below the image) comes out at under 10 micropolygons for each of the 2,000 or
+/// so pixels it covers, where a rate shared from the whole floor made 270 million. Its
+/// pieces' edges are straight, so they meet without cracks: every pixel below the
+/// horizon is wholly covered, and none above it.
+#[test]
+fn a_floor_is_diced_where_it_is_seen_and_shows_no_cracks() {
+    let dir = suite("reyes/floor");
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("testsuite/reyes/floor");
+    let _ = std::fs::remove_dir_all(&out);
+    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
+        .args(["render", "-o"])
+        .arg(&out)
+        .arg(dir.join("scene.rib"))
+        .output()
+        .expect("chiaro runs");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let micropolygons: u64 = stderr
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("micropolygons"))
+        .and_then(|rest| rest.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no statistics in {stderr}"));
+    assert!(micropolygons < 20_000, "{micropolygons} micropolygons");
+    let (w, h, px) = read_float_tiff(&out.join("floor.tif"));
+    for y in 0..h {
+        for x in 0..w {
+            let a = px[y * w + x][3];
+            if y >= 34 {
+                assert_eq!(a, 1.0, "a crack at ({x}, {y})");
+            } else if y <= 31 {
+                assert_eq!(a, 0.0, "({x}, {y}) is above the horizon");
+            }
+        }
+    }
+}
+
 #[test]
 fn a_displacement_beyond_its_bound_is_reported_once() {
     let dir = suite("reyes/bound_exceeded");
