@@ -136,7 +136,10 @@ pub fn render(
             let a = (lo.floor().max(0.0) as usize)
                 .saturating_sub(reach)
                 .max(first);
-            let b = (hi.floor().max(0.0) as usize + reach).min(end - 1);
+            // A rectangle can reach far beyond the image (`as` saturates there).
+            let b = (hi.floor().max(0.0) as usize)
+                .saturating_add(reach)
+                .min(end - 1);
             (a <= b).then(|| ((a - first) / size, (b - first) / size))
         };
         let (Some((bx0, bx1)), Some((by0, by1))) =

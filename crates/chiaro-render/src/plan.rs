@@ -16,6 +16,10 @@ use crate::reyes::Primitive;
 /// small enough, as one crossing the eye plane can).
 const MAX_SPLITS: u32 = 24;
 
+/// The narrowest a flat piece may be split (in its primitive's parameters) and still be
+/// measured for itself.
+const SMALLEST: f32 = 1.0 / (1 << 20) as f32;
+
 /// Points along each parameter direction used to measure a piece on screen.
 const MEASURE: usize = 6;
 
@@ -232,8 +236,9 @@ impl<'a> Planner<'a> {
                 Screen::Split => continue,
                 Screen::Seen(rect) => rect,
             };
+            let measured = lattice.is_none().then(|| self.extent(&piece, &m));
             let (su, sv) = lattice.unwrap_or_else(|| {
-                let (lu, lv) = self.extent(&piece, &m);
+                let (lu, lv) = measured.unwrap_or_default();
                 // The power of two nearest the measured rate (within √2 of it), not the
                 // one above: rounding up would dice up to four times the points.
                 let segments = |l: f32| {
@@ -243,9 +248,18 @@ impl<'a> Planner<'a> {
                 (segments(lu), segments(lv))
             });
             if (su + 1) * (sv + 1) > self.grid_size && (su > 1 || sv > 1) {
-                let along_u = su >= sv;
+                // A measured piece splits across its longer side on screen (its rates may
+                // both be at their limit); a share of a lattice across its larger share.
+                let along_u = match measured {
+                    Some((lu, lv)) => su > 1 && (lu >= lv || sv == 1),
+                    None => su >= sv,
+                };
                 let half = if along_u { (su / 2, sv) } else { (su, sv / 2) };
-                let share = (!straight).then_some(half);
+                // A flat piece is measured again, but one split ever smaller without its
+                // rate falling (a point far beyond the screen) takes shares from here on,
+                // so splitting ends.
+                let width = (piece.u[1] - piece.u[0]).min(piece.v[1] - piece.v[0]);
+                let share = (!straight || width < SMALLEST).then_some(half);
                 pending.extend(piece.split(along_u).map(|p| (p, splits, share)));
                 continue;
             }

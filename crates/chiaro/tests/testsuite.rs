@@ -567,6 +567,50 @@ fn a_half_transparent_matte_object_lets_half_through_and_adds_nothing() {
     assert!(checked > 1200, "{checked}");
 }
 
+/// Renders a scene that asks for its statistics; returns the folder and how many
+/// micropolygons the statistics count.
+fn render_counting(scene: &str) -> (PathBuf, u64) {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("testsuite")
+        .join(scene);
+    let _ = std::fs::remove_dir_all(&out);
+    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
+        .args(["render", "-o"])
+        .arg(&out)
+        .arg(suite(scene).join("scene.rib"))
+        .output()
+        .expect("chiaro runs");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{scene}: {stderr}");
+    let micropolygons = stderr
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("micropolygons"))
+        .and_then(|rest| rest.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| panic!("{scene}: no statistics in {stderr}"));
+    (out, micropolygons)
+}
+
+/// A piece reaching a corner far beyond the screen measures as huge however small it is
+/// split; splitting still ends (it went on for ever when flat pieces were first measured
+/// for themselves), binning its rectangle does not overflow, and the part in view is
+/// drawn.
+#[test]
+fn a_polygon_reaching_far_beyond_the_screen_is_split_a_bounded_number_of_times() {
+    let (out, micropolygons) = render_counting("reyes/far_corner");
+    assert!(micropolygons < 100_000, "{micropolygons} micropolygons");
+    // Its near corners are far beyond the screen's left: it covers at least the left half
+    // (its micropolygons are slivers thousands of pixels long, so not every sample).
+    let (w, h, px) = read_float_tiff(&out.join("far_corner.tif"));
+    let left: f32 = (0..h)
+        .flat_map(|y| (0..w / 2).map(move |x| (x, y)))
+        .map(|(x, y)| px[y * w + x][3])
+        .sum();
+    assert!(
+        left > 0.8 * (w * h / 2) as f32,
+        "the left half's alpha sums to {left}"
+    );
+}
+
 /// A flat piece is measured for itself when it is split, not diced at a share of its
 /// parent's rate: the floor (its nearest part 0.2 units from the camera, hundreds of
 /// pixels below the image) comes out at under 10 micropolygons for each of the 2,000 or
@@ -575,22 +619,7 @@ fn a_half_transparent_matte_object_lets_half_through_and_adds_nothing() {
 /// horizon is wholly covered, and none above it.
 #[test]
 fn a_floor_is_diced_where_it_is_seen_and_shows_no_cracks() {
-    let dir = suite("reyes/floor");
-    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("testsuite/reyes/floor");
-    let _ = std::fs::remove_dir_all(&out);
-    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
-        .args(["render", "-o"])
-        .arg(&out)
-        .arg(dir.join("scene.rib"))
-        .output()
-        .expect("chiaro runs");
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{stderr}");
-    let micropolygons: u64 = stderr
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("micropolygons"))
-        .and_then(|rest| rest.split_whitespace().next()?.parse().ok())
-        .unwrap_or_else(|| panic!("no statistics in {stderr}"));
+    let (out, micropolygons) = render_counting("reyes/floor");
     assert!(micropolygons < 20_000, "{micropolygons} micropolygons");
     let (w, h, px) = read_float_tiff(&out.join("floor.tif"));
     for y in 0..h {
