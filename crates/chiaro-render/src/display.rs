@@ -364,13 +364,28 @@ mod tests {
         }
     }
 
-    /// A folder of this test process's own, so parallel runs do not share files.
-    fn scratch(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir()
-            .join(format!("chiaro-display-{}", std::process::id()))
-            .join(name);
+    /// A folder of this test's own (so parallel runs do not share files), removed when
+    /// the test is done with it.
+    struct Scratch(PathBuf);
+
+    impl std::ops::Deref for Scratch {
+        type Target = Path;
+        fn deref(&self) -> &Path {
+            &self.0
+        }
+    }
+
+    impl Drop for Scratch {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    fn scratch(name: &str) -> Scratch {
+        let dir =
+            std::env::temp_dir().join(format!("chiaro-display-{}-{name}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        dir
+        Scratch(dir)
     }
 
     fn display(name: &str, driver: &str, mode: &str, sample_type: Option<&str>) -> Display {
