@@ -56,6 +56,22 @@ struct Block {
     depth: Vec<f32>,
 }
 
+impl Block {
+    /// The block of `n` pixels that nothing reaches: no colour, alpha or variables, and
+    /// no depth.
+    fn empty(n: usize, channels: usize, depth: bool) -> Block {
+        Block {
+            rgba: vec![0.0; n * 4],
+            extra: if channels > 0 {
+                vec![0.0; n * channels]
+            } else {
+                Vec::new()
+            },
+            depth: if depth { vec![f32::MAX; n] } else { Vec::new() },
+        }
+    }
+}
+
 /// The nearest opaque depth among each pixel's own samples.
 fn depths(samples: &Samples, [x0, y0, width, height]: [usize; 4]) -> Vec<f32> {
     let mut out = Vec::with_capacity(width * height);
@@ -175,6 +191,13 @@ pub fn render(
             |samples, b| {
                 let (bx, by) = (cx0 + b % nbx * size, cy0 + b / nbx * size);
                 let (bw, bh) = (size.min(cx1 - bx), size.min(cy1 - by));
+                if bins[b].is_empty() {
+                    // Nothing reaches it: its samples would all be empty.
+                    if let Some(tell) = progress {
+                        tell(done.fetch_add(1, Ordering::Relaxed) + 1, nbx * nby);
+                    }
+                    return (b, Block::empty(bw * bh, ch, frame.depth));
+                }
                 // The samples the bucket's pixels' filters reach (and their own, for depth),
                 // beyond the image's edges too: an edge pixel's filter is whole.
                 let (rx, ry) = (rx as isize, ry as isize);
