@@ -26,4 +26,5 @@ pub mod samples;
 pub mod scene;
 pub mod state;
 pub mod stats;
+pub mod stitch;
 mod world;

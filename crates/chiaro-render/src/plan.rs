@@ -11,6 +11,7 @@ use chiaro_math::{Bounds3, Matrix4, Vector3};
 
 use crate::camera::Camera;
 use crate::reyes::Primitive;
+use crate::stitch::{self, Snap};
 
 /// How many times a piece may be split before it is given up (a primitive that never gets
 /// small enough, as one crossing the eye plane can).
@@ -19,6 +20,12 @@ const MAX_SPLITS: u32 = 24;
 /// The narrowest a flat piece may be split (in its primitive's parameters) and still be
 /// measured for itself.
 const SMALLEST: f32 = 1.0 / (1 << 20) as f32;
+
+/// How many times the image's width or height a piece's raster bound may span before it
+/// is split to be measured in smaller parts: far enough that an object in view whose
+/// bound reaches towards the camera (the tutorial's torus) keeps one lattice, close
+/// enough to catch a floor or a wall running past the camera.
+const SPRAWL: f32 = 8.0;
 
 /// Points along each parameter direction used to measure a piece on screen.
 const MEASURE: usize = 6;
@@ -30,8 +37,9 @@ type Pending = (Piece, u32, Option<(usize, usize)>);
 /// What a job dices.
 #[derive(Clone, Debug)]
 pub enum Dice {
-    /// A piece and its micropolygons across `u` and `v`.
-    Grid(Piece, (usize, usize)),
+    /// A piece, its micropolygons across `u` and `v`, and the stretches of its edges to
+    /// stitch to coarser neighbours.
+    Grid(Piece, (usize, usize), Vec<Snap>),
     /// Pieces of one micropolygon each (a mesh's small faces), shaded together as the
     /// blocks of one grid.
     Batch(Vec<Piece>),
@@ -210,6 +218,7 @@ impl<'a> Planner<'a> {
         let straight =
             matches!(*whole.surface, Surface::Bilinear { .. }) && prim.displacement.is_none();
         let mut pending: Vec<Pending> = vec![(whole, 0, None)];
+        let first_job = self.jobs.len();
         // `Attribute "displacementbound"`: how far displacement may move points, grown into
         // camera space by the transformation's largest stretch.
         let grow = if prim.displacement.is_some() {
@@ -236,6 +245,20 @@ impl<'a> Planner<'a> {
                 Screen::Split => continue,
                 Screen::Seen(rect) => rect,
             };
+            // A piece not yet given a lattice that spreads far beyond the image (a floor
+            // from under the camera, a wall beside it) is split before it is measured:
+            // its lattice would take the rate of its nearest part, out of view, and dice
+            // the part in view many times too finely. Its halves off screen are culled;
+            // the others are measured for themselves, and where two of them meet at
+            // different rates the finer is stitched to the coarser (`stitch`).
+            let (w, h) = (self.camera.xres as f32, self.camera.yres as f32);
+            let sprawling = rect[2] - rect[0] > SPRAWL * w || rect[3] - rect[1] > SPRAWL * h;
+            let width = (piece.u[1] - piece.u[0]).min(piece.v[1] - piece.v[0]);
+            if lattice.is_none() && sprawling && width >= SMALLEST {
+                let (lu, lv) = self.extent(&piece, &m);
+                pending.extend(piece.split(lu >= lv).map(|p| (p, splits, None)));
+                continue;
+            }
             let measured = lattice.is_none().then(|| self.extent(&piece, &m));
             let (su, sv) = lattice.unwrap_or_else(|| {
                 let (lu, lv) = measured.unwrap_or_default();
@@ -258,7 +281,6 @@ impl<'a> Planner<'a> {
                 // A flat piece is measured again, but one split ever smaller without its
                 // rate falling (a point far beyond the screen) takes shares from here on,
                 // so splitting ends.
-                let width = (piece.u[1] - piece.u[0]).min(piece.v[1] - piece.v[0]);
                 let share = (!straight || width < SMALLEST).then_some(half);
                 pending.extend(piece.split(along_u).map(|p| (p, splits, share)));
                 continue;
@@ -269,10 +291,37 @@ impl<'a> Planner<'a> {
             } else {
                 self.jobs.push(Job {
                     prim: index,
-                    dice: Dice::Grid(piece, (su, sv)),
+                    dice: Dice::Grid(piece, (su, sv), Vec::new()),
                     rect,
                     near,
                 });
+            }
+        }
+        if !straight {
+            self.stitch(index, first_job);
+        }
+    }
+
+    /// Stitches the grids of primitive `index` planned from job `first` on, where
+    /// pieces measured for themselves meet at different rates.
+    fn stitch(&mut self, index: usize, first: usize) {
+        let mine: Vec<usize> = (first..self.jobs.len())
+            .filter(|k| self.jobs[*k].prim == index && matches!(self.jobs[*k].dice, Dice::Grid(..)))
+            .collect();
+        let grids: Vec<stitch::Diced<'_>> = mine
+            .iter()
+            .filter_map(|k| match &self.jobs[*k].dice {
+                Dice::Grid(piece, segments, _) => Some(stitch::Diced {
+                    piece,
+                    segments: *segments,
+                }),
+                Dice::Batch(_) => None,
+            })
+            .collect();
+        let snaps = stitch::snaps(&grids);
+        for (k, found) in mine.into_iter().zip(snaps) {
+            if let Dice::Grid(_, _, snaps) = &mut self.jobs[k].dice {
+                *snaps = found;
             }
         }
     }

@@ -13,6 +13,7 @@ use crate::camera::Camera;
 pub use crate::micropolygons::ShadedGrid;
 use crate::plan::{stretch, Dice};
 use crate::state::{Attributes, Interpolation, Sides};
+use crate::stitch::{self, Snap};
 
 /// What a primitive brings to the hider besides its surface: the state it shades with.
 /// The faces of one mesh share it, so their small grids can shade together.
@@ -203,15 +204,17 @@ pub struct Hider<'a> {
 }
 
 /// How a grid to shade is laid out: blocks of `rows` rows (all of it for a diced piece),
-/// and each point's parametric steps.
-struct Layout {
+/// each point's parametric steps, and the stretches of its edges stitched to coarser
+/// neighbours once its points are where they end up.
+struct Layout<'a> {
     rows: usize,
     du: Vec<f32>,
     dv: Vec<f32>,
+    snaps: &'a [Snap],
 }
 
 /// Diced pieces of the same size one after the other as one grid of blocks.
-fn concat(blocks: &[Diced]) -> (Diced, Layout) {
+fn concat(blocks: &[Diced]) -> (Diced, Layout<'static>) {
     let first = &blocks[0];
     let (nu, rows) = (first.nu, first.nv);
     let per = nu * rows;
@@ -256,6 +259,7 @@ fn concat(blocks: &[Diced]) -> (Diced, Layout) {
         rows,
         du: steps(|b| b.du),
         dv: steps(|b| b.dv),
+        snaps: &[],
     };
     (diced, layout)
 }
@@ -271,13 +275,14 @@ impl Hider<'_> {
         report: &mut Report,
     ) -> Option<ShadedGrid> {
         let (grid, layout) = match dice {
-            Dice::Grid(piece, (su, sv)) => {
+            Dice::Grid(piece, (su, sv), snaps) => {
                 let grid = piece.dice(su + 1, sv + 1);
                 let n = grid.nu * grid.nv;
                 let layout = Layout {
                     rows: grid.nv,
                     du: vec![grid.du; n],
                     dv: vec![grid.dv; n],
+                    snaps,
                 };
                 (grid, layout)
             }
@@ -293,7 +298,7 @@ impl Hider<'_> {
         &self,
         prim: &Primitive<'_>,
         d: &Diced,
-        layout: &Layout,
+        layout: &Layout<'_>,
         frame: &mut dyn RendererServices,
         report: &mut Report,
     ) -> Option<ShadedGrid> {
@@ -465,7 +470,8 @@ impl Hider<'_> {
             values.resize(c.comps * n, 0.0);
             aov.extend(values);
         }
-        let p = moved.unwrap_or(p);
+        let mut p = moved.unwrap_or(p);
+        stitch::apply(&mut p, d.nu, d.nv, layout.snaps);
         let mut grid = self.finish(d, layout.rows, (&p, &ng), (ci, oi), a);
         grid.aov = aov;
         grid.seen.iter().any(|s| *s).then_some(grid)

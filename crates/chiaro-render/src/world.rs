@@ -48,7 +48,7 @@ fn channels(options: &FrameOptions, prims: &[Primitive<'_>]) -> Vec<Channel> {
 /// Points a job dices to.
 fn points(dice: &Dice) -> usize {
     match dice {
-        Dice::Grid(_, (su, sv)) => (su + 1) * (sv + 1),
+        Dice::Grid(_, (su, sv), _) => (su + 1) * (sv + 1),
         Dice::Batch(pieces) => 4 * pieces.len(),
     }
 }

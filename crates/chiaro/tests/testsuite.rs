@@ -574,20 +574,44 @@ fn render_counting(scene: &str) -> (PathBuf, u64) {
         .join("testsuite")
         .join(scene);
     let _ = std::fs::remove_dir_all(&out);
+    let shaders = format!("{}:&", suite(scene).join("shaders").display());
     let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
-        .args(["render", "-o"])
+        .args(["render", "--shaders", &shaders, "-o"])
         .arg(&out)
         .arg(suite(scene).join("scene.rib"))
         .output()
         .expect("chiaro runs");
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{scene}: {stderr}");
+    assert!(
+        !stderr.contains("warning") && !stderr.contains("error"),
+        "{scene}: {stderr}"
+    );
     let micropolygons = stderr
         .lines()
         .find_map(|l| l.trim().strip_prefix("micropolygons"))
         .and_then(|rest| rest.split_whitespace().next()?.parse().ok())
         .unwrap_or_else(|| panic!("{scene}: no statistics in {stderr}"));
     (out, micropolygons)
+}
+
+/// The same floor rippled by a displacement shader: its pieces spreading far beyond the
+/// image are measured for themselves (with a lattice shared from the whole floor it made
+/// 274 million micropolygons and took a minute and a half), and the edges where pieces of
+/// different rates meet are stitched: before they were, 28 pixels below the horizon had
+/// samples falling through.
+#[test]
+fn a_displaced_floor_is_diced_where_it_is_seen_and_stitched_without_cracks() {
+    let (out, micropolygons) = render_counting("reyes/floor_displaced");
+    // About 40 thousand, 20 for each pixel the floor covers: its grids span great depths
+    // at this size.
+    assert!(micropolygons < 80_000, "{micropolygons} micropolygons");
+    let (w, h, px) = read_float_tiff(&out.join("floor_displaced.tif"));
+    for y in 36..h {
+        for x in 0..w {
+            assert_eq!(px[y * w + x][3], 1.0, "a crack at ({x}, {y})");
+        }
+    }
 }
 
 /// A piece reaching a corner far beyond the screen measures as huge however small it is
