@@ -21,6 +21,25 @@ fn scratch(name: &str) -> PathBuf {
     dir.join(name)
 }
 
+/// Writes `rib` as the scratch file `name` and renders it with short diagnostics into a
+/// fresh folder of its own; returns the folder, what was said, and whether it succeeded.
+fn render_rib(name: &str, rib: &str) -> (PathBuf, String, bool) {
+    let scene = scratch(name);
+    std::fs::write(&scene, rib).unwrap();
+    let dir = scene.with_extension("out");
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = chiaro(&[
+        "render",
+        "-o",
+        dir.to_str().unwrap(),
+        "--diagnostics",
+        "short",
+        scene.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    (dir, err, o.status.success())
+}
+
 #[test]
 fn catrib_is_a_fixed_point_and_binary_agrees() {
     let once = scratch("once.rib");
@@ -237,23 +256,11 @@ fn shader_reports_errors_and_lists_code() {
 
 #[test]
 fn render_names_a_missing_imager_at_its_request_and_reports_geometry_it_cannot_draw() {
-    let scene = scratch("missing.rib");
-    std::fs::write(
-        &scene,
+    let (dir, err, ok) = render_rib(
+        "missing.rib",
         "Display \"missing.tif\" \"file\" \"rgba\"\nFormat 4 4 1\nImager \"nosuch\"\nWorldBegin\nPoints \"P\" [0 0 1 1 0 1 1 1 1]\nWorldEnd\n",
-    )
-    .unwrap();
-    let dir = scene.parent().unwrap().to_owned();
-    let o = chiaro(&[
-        "render",
-        "-o",
-        dir.to_str().unwrap(),
-        "--diagnostics",
-        "short",
-        scene.to_str().unwrap(),
-    ]);
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr);
+    );
+    assert!(!ok);
     assert!(
         err.contains("missing.rib:3:1: error[REN0002]: cannot find the shader `nosuch`"),
         "{err}"
@@ -268,23 +275,11 @@ fn render_names_a_missing_imager_at_its_request_and_reports_geometry_it_cannot_d
 
 #[test]
 fn render_says_once_that_interior_and_exterior_shaders_wait_for_rays() {
-    let scene = scratch("volumes.rib");
-    std::fs::write(
-        &scene,
+    let (_, err, ok) = render_rib(
+        "volumes.rib",
         "Display \"volumes.tif\" \"file\" \"rgba\"\nFormat 4 4 1\nWorldBegin\nInterior \"fog\"\nExterior \"fog\"\nInterior \"fog\"\nSphere 1 -1 1 360\nWorldEnd\n",
-    )
-    .unwrap();
-    let dir = scene.parent().unwrap().to_owned();
-    let o = chiaro(&[
-        "render",
-        "-o",
-        dir.to_str().unwrap(),
-        "--diagnostics",
-        "short",
-        scene.to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
+    );
+    assert!(ok, "{err}");
     for (line, request) in [(4, "Interior"), (5, "Exterior")] {
         let said = format!(
             "volumes.rib:{line}:1: warning[REN0101]: `{request}` shaders run on traced rays, which are not traced yet"
@@ -296,23 +291,11 @@ fn render_says_once_that_interior_and_exterior_shaders_wait_for_rays() {
 
 #[test]
 fn render_cuts_down_sampling_that_would_exhaust_memory_and_says_so() {
-    let scene = scratch("sampling.rib");
-    std::fs::write(
-        &scene,
+    let (dir, err, ok) = render_rib(
+        "sampling.rib",
         "Display \"sampling.tif\" \"file\" \"rgba\"\nFormat 8 8 1\nPixelSamples 1000 1000\nPixelFilter \"gaussian\" 1e9 300\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
-    )
-    .unwrap();
-    let dir = scene.parent().unwrap().to_owned();
-    let o = chiaro(&[
-        "render",
-        "-o",
-        dir.to_str().unwrap(),
-        "--diagnostics",
-        "short",
-        scene.to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
+    );
+    assert!(ok, "{err}");
     assert!(
         err.contains("sampling.rib:3:1: warning[REN0036]: `PixelSamples 1000 1000` is more than the filter can weigh")
             && err.contains("64 × 64 are taken"),
@@ -329,22 +312,10 @@ fn render_cuts_down_sampling_that_would_exhaust_memory_and_says_so() {
 
 #[test]
 fn render_refuses_an_image_too_big_to_hold_and_renders_the_default_size() {
-    let scene = scratch("huge.rib");
-    std::fs::write(
-        &scene,
+    let (dir, err, _) = render_rib(
+        "huge.rib",
         "Display \"huge.tif\" \"file\" \"rgba\"\nFormat 1000000 1000000 1\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
-    )
-    .unwrap();
-    let dir = scene.parent().unwrap().to_owned();
-    let o = chiaro(&[
-        "render",
-        "-o",
-        dir.to_str().unwrap(),
-        "--diagnostics",
-        "short",
-        scene.to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
+    );
     assert!(
         err.contains("huge.rib:2:1: error[REN0037]: a 1000000 × 1000000 image is more than")
             && err.contains("the format stays 640 × 480"),
@@ -358,24 +329,11 @@ fn render_refuses_an_image_too_big_to_hold_and_renders_the_default_size() {
 
 #[test]
 fn render_makes_the_folder_a_display_names() {
-    let scene = scratch("folder.rib");
-    std::fs::write(
-        &scene,
+    let (dir, err, ok) = render_rib(
+        "folder.rib",
         "Display \"renders/0001.tif\" \"file\" \"rgba\"\nFormat 4 4 1\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
-    )
-    .unwrap();
-    let dir = scene.parent().unwrap().join("folder-out");
-    let _ = std::fs::remove_dir_all(&dir);
-    let o = chiaro(&[
-        "render",
-        "-o",
-        dir.to_str().unwrap(),
-        "--diagnostics",
-        "short",
-        scene.to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
+    );
+    assert!(ok, "{err}");
     assert!(dir.join("renders/0001.tif").is_file(), "{err}");
     assert!(err.contains("made the folder"), "{err}");
 }
