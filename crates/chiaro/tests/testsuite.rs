@@ -24,6 +24,14 @@ fn render_printing(scene: &str) -> (PathBuf, String) {
 /// Renders a scene into a fresh folder of the given name (tests running at once that
 /// render the same scene each take their own).
 fn render_into(scene: &str, folder: &str) -> (PathBuf, String) {
+    let (out, stdout, stderr) = run(scene, folder);
+    assert!(stderr.is_empty(), "{scene} reported: {stderr}");
+    (out, stdout)
+}
+
+/// Runs `chiaro render` on a scene, with its shaders, into a fresh folder; returns the
+/// folder and what it wrote on standard output and standard error.
+fn run(scene: &str, folder: &str) -> (PathBuf, String, String) {
     let dir = suite(scene);
     let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join("testsuite")
@@ -37,10 +45,9 @@ fn render_into(scene: &str, folder: &str) -> (PathBuf, String) {
         .arg(dir.join("scene.rib"))
         .output()
         .expect("chiaro runs");
-    let stderr = String::from_utf8_lossy(&o.stderr);
+    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(o.status.success(), "{scene}: {stderr}");
-    assert!(stderr.is_empty(), "{scene} reported: {stderr}");
-    (out, String::from_utf8_lossy(&o.stdout).into_owned())
+    (out, String::from_utf8_lossy(&o.stdout).into_owned(), stderr)
 }
 
 /// An 8-bit RGBA TIFF's size and pixels.
@@ -570,19 +577,7 @@ fn a_half_transparent_matte_object_lets_half_through_and_adds_nothing() {
 /// Renders a scene that asks for its statistics; returns the folder and how many
 /// micropolygons the statistics count.
 fn render_counting(scene: &str) -> (PathBuf, u64) {
-    let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("testsuite")
-        .join(scene);
-    let _ = std::fs::remove_dir_all(&out);
-    let shaders = format!("{}:&", suite(scene).join("shaders").display());
-    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
-        .args(["render", "--shaders", &shaders, "-o"])
-        .arg(&out)
-        .arg(suite(scene).join("scene.rib"))
-        .output()
-        .expect("chiaro runs");
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{scene}: {stderr}");
+    let (out, _, stderr) = run(scene, scene);
     assert!(
         !stderr.contains("warning") && !stderr.contains("error"),
         "{scene}: {stderr}"
