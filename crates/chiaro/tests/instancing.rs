@@ -3,8 +3,12 @@
 //! of the instance, rendered by the `chiaro` binary as a user would and checked against
 //! the pixels their scenes' comments work out.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+use common::{read_float_tiff, Picture};
 
 /// Renders a scene into a fresh folder; returns the folder and how the renderer ended.
 fn render(name: &str) -> (PathBuf, Output) {
@@ -33,12 +37,6 @@ fn render_quietly(name: &str) -> Picture {
     read_float_tiff(&out.join(format!("{name}.tif")))
 }
 
-struct Picture {
-    w: usize,
-    h: usize,
-    px: Vec<[f32; 4]>,
-}
-
 impl Picture {
     fn at(&self, x: usize, y: usize) -> [f32; 4] {
         self.px[y * self.w + x]
@@ -56,22 +54,6 @@ impl Picture {
                 );
             }
         }
-    }
-}
-
-/// A float RGBA TIFF.
-fn read_float_tiff(path: &Path) -> Picture {
-    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut d = tiff::decoder::Decoder::new(file).expect("a TIFF");
-    let (w, h) = d.dimensions().unwrap();
-    let tiff::decoder::DecodingResult::F32(data) = d.read_image().unwrap() else {
-        panic!("{} is not float", path.display());
-    };
-    let px = data.chunks(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
-    Picture {
-        w: w as usize,
-        h: h as usize,
-        px,
     }
 }
 

@@ -3,8 +3,12 @@
 //! holes, concave polygons, rendered by the `chiaro` binary as a user would and checked
 //! against the areas and colours their scenes' comments work out.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use common::{read_float_tiff, Picture};
 
 /// Renders a scene into a fresh folder; returns its one picture (a float RGBA TIFF named
 /// after the scene) and what the renderer reported.
@@ -35,12 +39,6 @@ fn render_quietly(name: &str) -> Picture {
     picture
 }
 
-struct Picture {
-    w: usize,
-    h: usize,
-    px: Vec<[f32; 4]>,
-}
-
 impl Picture {
     fn at(&self, x: usize, y: usize) -> [f32; 4] {
         self.px[y * self.w + x]
@@ -69,22 +67,6 @@ impl Picture {
                 );
             }
         }
-    }
-}
-
-/// A float RGBA TIFF.
-fn read_float_tiff(path: &Path) -> Picture {
-    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut d = tiff::decoder::Decoder::new(file).expect("a TIFF");
-    let (w, h) = d.dimensions().unwrap();
-    let tiff::decoder::DecodingResult::F32(data) = d.read_image().unwrap() else {
-        panic!("{} is not float", path.display());
-    };
-    let px = data.chunks(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
-    Picture {
-        w: w as usize,
-        h: h as usize,
-        px,
     }
 }
 

@@ -2,8 +2,12 @@
 //! as a user would (`chiaro render --shaders <scene>/shaders:& -o <out> scene.rib`) and its
 //! pictures are checked against what the scene's shaders compute, pixel by pixel.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use common::{read_float_tiff, Picture};
 
 fn suite(scene: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -62,18 +66,6 @@ fn read_tiff(path: &Path) -> (usize, usize, Vec<[f32; 4]>) {
         .chunks(4)
         .map(|c| std::array::from_fn(|k| f32::from(c[k]) / 255.0))
         .collect();
-    (w as usize, h as usize, px)
-}
-
-/// A float RGBA TIFF's size and pixels.
-fn read_float_tiff(path: &Path) -> (usize, usize, Vec<[f32; 4]>) {
-    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut d = tiff::decoder::Decoder::new(file).expect("a TIFF");
-    let (w, h) = d.dimensions().unwrap();
-    let tiff::decoder::DecodingResult::F32(data) = d.read_image().unwrap() else {
-        panic!("{} is not float", path.display());
-    };
-    let px = data.chunks(4).map(|c| [c[0], c[1], c[2], c[3]]).collect();
     (w as usize, h as usize, px)
 }
 
@@ -166,7 +158,7 @@ fn the_imager_behind_shows_the_whole_pattern_in_sixteen_bits() {
 #[test]
 fn a_matte_sphere_under_a_distant_light_follows_lambert() {
     let out = render("reyes/lambert");
-    let (w, h, px) = read_float_tiff(&out.join("lambert.tif"));
+    let Picture { w, h, px } = read_float_tiff(&out.join("lambert.tif"));
     assert_eq!((w, h), (64, 64));
     let size = 2.5 / 64.0;
     let mut checked = 0;
@@ -194,7 +186,7 @@ fn a_matte_sphere_under_a_distant_light_follows_lambert() {
 #[test]
 fn a_constant_disk_covers_its_area() {
     let out = render("reyes/disk");
-    let (_, _, px) = read_float_tiff(&out.join("disk.tif"));
+    let Picture { px, .. } = read_float_tiff(&out.join("disk.tif"));
     let covered: f32 = px.iter().map(|p| p[3]).sum();
     let area = std::f32::consts::PI * 30.0 * 30.0;
     assert!(
@@ -225,7 +217,7 @@ fn column_alpha(w: usize, h: usize, px: &[[f32; 4]]) -> Vec<f32> {
 #[test]
 fn alpha_on_an_edge_is_the_part_of_the_filter_the_surface_covers() {
     let out = render("reyes/edge");
-    let (w, h, px) = read_float_tiff(&out.join("edge_box.tif"));
+    let Picture { w, h, px } = read_float_tiff(&out.join("edge_box.tif"));
     let mean = column_alpha(w, h, &px);
     for (x, m) in mean.iter().enumerate() {
         let want = match x {
@@ -246,7 +238,7 @@ fn alpha_on_an_edge_is_the_part_of_the_filter_the_surface_covers() {
             "box: pixel (32, {y}) has alpha {a}"
         );
     }
-    let (w, h, px) = read_float_tiff(&out.join("edge_gaussian.tif"));
+    let Picture { w, h, px } = read_float_tiff(&out.join("edge_gaussian.tif"));
     let g = |t: f64| (-2.0 * t * t).exp();
     let integral = |a: f64, b: f64| {
         let n = 10_000;
@@ -266,7 +258,7 @@ fn alpha_on_an_edge_is_the_part_of_the_filter_the_surface_covers() {
             "gaussian: column {x} has alpha {m}, not {want}"
         );
     }
-    let (w, h, px) = read_float_tiff(&out.join("edge_border.tif"));
+    let Picture { w, h, px } = read_float_tiff(&out.join("edge_border.tif"));
     let inside = (integral(-0.5, 1.0) / integral(-1.0, 1.0)) as f32;
     let mean = |pixels: &mut dyn Iterator<Item = (usize, usize)>| {
         let alphas: Vec<f32> = pixels.map(|(x, y)| px[y * w + x][3]).collect();
@@ -392,7 +384,7 @@ fn one_thread_and_two_give_the_same_bits() {
 #[test]
 fn primitive_variables_reach_the_globals_and_the_shader_parameters() {
     let out = render("reyes/primvars");
-    let (w, h, px) = read_float_tiff(&out.join("primvars.tif"));
+    let Picture { w, h, px } = read_float_tiff(&out.join("primvars.tif"));
     assert_eq!((w, h), (64, 32));
     let lerp = |a: [f32; 3], b: [f32; 3], t: f32| -> [f32; 3] {
         std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
@@ -431,7 +423,7 @@ fn primitive_variables_reach_the_globals_and_the_shader_parameters() {
 fn true_displacement_changes_the_silhouette_and_bump_mapping_does_not() {
     let out = render("reyes/displacement");
     let alpha = |frame: &str| -> Vec<f32> {
-        let (_, _, px) = read_float_tiff(&out.join(format!("silhouette{frame}.tif")));
+        let Picture { px, .. } = read_float_tiff(&out.join(format!("silhouette{frame}.tif")));
         px.iter().map(|p| p[3]).collect()
     };
     let (plain, bump, displaced) = (alpha("0001"), alpha("0002"), alpha("0003"));
@@ -510,8 +502,8 @@ fn displays_write_globals_shader_outputs_and_depth() {
 #[test]
 fn a_crop_window_renders_its_pixels_of_the_whole_picture_and_a_plane_clips() {
     let whole = render_into("reyes/disk", "reyes/crop_whole").0;
-    let (_, _, whole) = read_float_tiff(&whole.join("disk.tif"));
-    let (w, h, crop) = read_float_tiff(&render("reyes/crop").join("crop.tif"));
+    let Picture { px: whole, .. } = read_float_tiff(&whole.join("disk.tif"));
+    let Picture { w, h, px: crop } = read_float_tiff(&render("reyes/crop").join("crop.tif"));
     assert_eq!((w, h), (50, 50));
     for y in 0..h {
         for x in 0..w {
@@ -530,7 +522,7 @@ fn a_crop_window_renders_its_pixels_of_the_whole_picture_and_a_plane_clips() {
 
 #[test]
 fn a_matte_object_cuts_a_hole_of_colour_and_alpha() {
-    let (w, h, px) = read_float_tiff(&render("reyes/matte").join("matte.tif"));
+    let Picture { w, h, px } = read_float_tiff(&render("reyes/matte").join("matte.tif"));
     for y in 0..h {
         for x in 0..w {
             let (cx, cy) = (x as f32 + 0.5 - 20.0, y as f32 + 0.5 - 20.0);
@@ -549,7 +541,7 @@ fn a_matte_object_cuts_a_hole_of_colour_and_alpha() {
 /// adds nothing; the half-transparent green over the left half composites over both.
 #[test]
 fn a_half_transparent_matte_object_lets_half_through_and_adds_nothing() {
-    let (w, h, px) = read_float_tiff(&render("reyes/matte_half").join("matte_half.tif"));
+    let Picture { w, h, px } = read_float_tiff(&render("reyes/matte_half").join("matte_half.tif"));
     let mut checked = 0;
     for y in 0..h {
         for x in 0..w {
@@ -601,7 +593,7 @@ fn a_displaced_floor_is_diced_where_it_is_seen_and_stitched_without_cracks() {
     // About 40 thousand, 20 for each pixel the floor covers: its grids span great depths
     // at this size.
     assert!(micropolygons < 80_000, "{micropolygons} micropolygons");
-    let (w, h, px) = read_float_tiff(&out.join("floor_displaced.tif"));
+    let Picture { w, h, px } = read_float_tiff(&out.join("floor_displaced.tif"));
     for y in 36..h {
         for x in 0..w {
             assert_eq!(px[y * w + x][3], 1.0, "a crack at ({x}, {y})");
@@ -619,7 +611,7 @@ fn a_polygon_reaching_far_beyond_the_screen_is_split_a_bounded_number_of_times()
     assert!(micropolygons < 100_000, "{micropolygons} micropolygons");
     // Its near corners are far beyond the screen's left: it covers at least the left half
     // (its micropolygons are slivers thousands of pixels long, so not every sample).
-    let (w, h, px) = read_float_tiff(&out.join("far_corner.tif"));
+    let Picture { w, h, px } = read_float_tiff(&out.join("far_corner.tif"));
     let left: f32 = (0..h)
         .flat_map(|y| (0..w / 2).map(move |x| (x, y)))
         .map(|(x, y)| px[y * w + x][3])
@@ -640,7 +632,7 @@ fn a_polygon_reaching_far_beyond_the_screen_is_split_a_bounded_number_of_times()
 fn a_floor_is_diced_where_it_is_seen_and_shows_no_cracks() {
     let (out, micropolygons) = render_counting("reyes/floor");
     assert!(micropolygons < 20_000, "{micropolygons} micropolygons");
-    let (w, h, px) = read_float_tiff(&out.join("floor.tif"));
+    let Picture { w, h, px } = read_float_tiff(&out.join("floor.tif"));
     for y in 0..h {
         for x in 0..w {
             let a = px[y * w + x][3];
