@@ -118,8 +118,15 @@ pub struct Bicubic {
 impl Bicubic {
     /// The position `U · Mu · G · Mvᵀ · Vᵀ` and its exact derivatives.
     pub fn eval(&self, u: f32, v: f32) -> Sample {
-        let (wu, dwu) = weights(&self.ubasis, u);
-        let (wv, dwv) = weights(&self.vbasis, v);
+        self.combine(weights(&self.ubasis, u), weights(&self.vbasis, v))
+    }
+
+    /// The point whose basis weights (and their slopes) along `u` and `v` are given.
+    pub fn combine(
+        &self,
+        (wu, dwu): ([f32; 4], [f32; 4]),
+        (wv, dwv): ([f32; 4], [f32; 4]),
+    ) -> Sample {
         let mut sum = [Vector3::new(0.0, 0.0, 0.0); 3];
         for (k, q) in self.points.iter().enumerate() {
             let q = *q - Point3::new(0.0, 0.0, 0.0);

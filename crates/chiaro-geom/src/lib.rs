@@ -6,9 +6,10 @@
 mod bicubic;
 mod piece;
 mod surface;
+mod sweep;
 mod triangulate;
 
 pub use bicubic::{mesh_patches, Basis, BasisMatrix, Bicubic, MeshAxis, MeshPatch};
 pub use piece::{Diced, Interp, Kind, Piece, PrimVar};
-pub use surface::{Sample, Surface};
+pub use surface::{Factors, Sample, Surface};
 pub use triangulate::{is_convex, triangulate};

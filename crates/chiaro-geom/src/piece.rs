@@ -7,7 +7,8 @@ use std::sync::Arc;
 use chiaro_math::{Bounds3, Point3, Vector3};
 
 use crate::bicubic::{weights, BasisMatrix};
-use crate::surface::Surface;
+use crate::surface::{Factors, Surface};
+use crate::sweep;
 
 /// Points sampled each way to bound a piece.
 const BOUND_SAMPLES: usize = 9;
@@ -136,14 +137,18 @@ impl Piece {
         )
     }
 
-    /// A box around the piece in object space: the box of a lattice of its points grown
-    /// by the largest step between neighbours, which covers the bulge of these smooth
-    /// surfaces between lattice points. A bilinear patch (a polygon's face) is a blend of
-    /// its corners with weights that sum to one, so their box is its bound; a bicubic
-    /// patch's is the box of its Bézier control points.
+    /// A box around the piece in object space. A swept quadric's comes from its
+    /// definition (`sweep`); a bilinear patch (a polygon's face) is a blend of its corners
+    /// with weights that sum to one, so their box is its bound; a bicubic patch's is the
+    /// box of its Bézier control points. A hyperboloid's is the box of a lattice of its
+    /// points grown by the largest step between neighbours, which covers its bulge
+    /// between lattice points.
     pub fn bound(&self) -> Bounds3 {
         if let Surface::Bicubic(patch) = &*self.surface {
             return patch.hull(self.u, self.v);
+        }
+        if let Some(b) = sweep::bound(&self.surface, self.u, self.v) {
+            return b;
         }
         if let Surface::Bilinear { .. } = *self.surface {
             return [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
@@ -174,16 +179,10 @@ impl Piece {
             previous = row;
         }
         let g = Vector3::new(step, step, step) * 0.5;
-        let mut grown = Bounds3 {
+        Bounds3 {
             min: b.min + -g,
             max: b.max + g,
-        };
-        if let Surface::Disk { height, .. } = *self.surface {
-            // A disk lies in its plane: grown there, a disk just in front of the eye would
-            // seem to cross the eye plane however finely it were split.
-            (grown.min.z, grown.max.z) = (height, height);
         }
-        grown
     }
 
     /// A grid of `nu × nv` points (at least 2 each way) over the piece, edges included.
@@ -203,11 +202,18 @@ impl Piece {
             dv: (self.v[1] - self.v[0]) / (nv - 1) as f32,
             vars: Vec::new(),
         };
-        for j in 0..nv {
-            for i in 0..nu {
+        let us: Vec<f32> = (0..nu)
+            .map(|i| self.at(i as f32 / (nu - 1) as f32, 0.0).0)
+            .collect();
+        let vs: Vec<f32> = (0..nv)
+            .map(|j| self.at(0.0, j as f32 / (nv - 1) as f32).1)
+            .collect();
+        let columns: Vec<Factors> = us.iter().map(|u| self.surface.along_u(*u)).collect();
+        for (j, &v) in vs.iter().enumerate() {
+            let row = self.surface.along_v(v);
+            for (i, (&u, column)) in us.iter().zip(&columns).enumerate() {
                 let k = j * nu + i;
-                let (u, v) = self.at(i as f32 / (nu - 1) as f32, j as f32 / (nv - 1) as f32);
-                let e = self.surface.eval(u, v);
+                let e = self.surface.combine(column, &row);
                 let mut ng = e.dpdu.cross(e.dpdv);
                 let scale = e.dpdu.length() + e.dpdv.length();
                 if ng.length() <= 1e-6 * scale * scale {

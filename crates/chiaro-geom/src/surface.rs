@@ -4,7 +4,7 @@
 
 use chiaro_math::{Point3, Vector3};
 
-use crate::bicubic::Bicubic;
+use crate::bicubic::{weights, Bicubic};
 
 /// A position and its partial derivatives with respect to `u` and `v`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -74,83 +74,77 @@ fn v3(x: f32, y: f32, z: f32) -> Vector3 {
     Vector3::new(x, y, z)
 }
 
+/// The parts of a surface's point that depend on `u` alone, or on `v` alone: the sine and
+/// cosine of a quadric's angle, a profile's radius and height, a patch's basis weights. A
+/// lattice of points works them out once per column and once per row (the trigonometry
+/// of a diced sphere was a tenth of a render), and `eval` combines the same ones, so a
+/// lattice's points are exactly those `eval` gives.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Factors([f32; 8]);
+
 impl Surface {
     /// The position and derivatives at `(u, v)`, following the spec's parametrisations:
     /// `θ = u · thetamax` around z, and `v` along the profile.
     pub fn eval(&self, u: f32, v: f32) -> Sample {
+        self.combine(&self.along_u(u), &self.along_v(v))
+    }
+
+    /// What the points at parameter `u` share.
+    pub fn along_u(&self, u: f32) -> Factors {
+        let mut f = [0.0; 8];
+        match *self {
+            Surface::Sphere { thetamax, .. }
+            | Surface::Cone { thetamax, .. }
+            | Surface::Cylinder { thetamax, .. }
+            | Surface::Hyperboloid { thetamax, .. }
+            | Surface::Paraboloid { thetamax, .. }
+            | Surface::Disk { thetamax, .. }
+            | Surface::Torus { thetamax, .. } => {
+                let tm = thetamax.to_radians();
+                let (st, ct) = (u * tm).sin_cos();
+                f[..3].copy_from_slice(&[st, ct, tm]);
+            }
+            Surface::Bilinear {
+                corners: [a, b, c, d],
+            } => {
+                let (bottom, top) = (lerp(a, b, u), lerp(c, d, u));
+                f[..6].copy_from_slice(&[bottom.x, bottom.y, bottom.z, top.x, top.y, top.z]);
+            }
+            Surface::Bicubic(ref patch) => {
+                let (w, dw) = weights(&patch.ubasis, u);
+                f[..4].copy_from_slice(&w);
+                f[4..].copy_from_slice(&dw);
+            }
+        }
+        Factors(f)
+    }
+
+    /// What the points at parameter `v` share.
+    pub fn along_v(&self, v: f32) -> Factors {
+        let mut f = [0.0; 8];
         match *self {
             Surface::Sphere {
                 radius: r,
                 zmin,
                 zmax,
-                thetamax,
+                ..
             } => {
                 let lo = (zmin / r).clamp(-1.0, 1.0).asin();
                 let hi = (zmax / r).clamp(-1.0, 1.0).asin();
-                let tm = thetamax.to_radians();
-                let (theta, phi) = (u * tm, lo + v * (hi - lo));
-                let (st, ct, sp, cp) = (theta.sin(), theta.cos(), phi.sin(), phi.cos());
-                Sample {
-                    p: Point3::new(r * ct * cp, r * st * cp, r * sp),
-                    dpdu: v3(-r * st * cp * tm, r * ct * cp * tm, 0.0),
-                    dpdv: v3(
-                        -r * ct * sp * (hi - lo),
-                        -r * st * sp * (hi - lo),
-                        r * cp * (hi - lo),
-                    ),
-                }
+                let (sp, cp) = (lo + v * (hi - lo)).sin_cos();
+                f[..3].copy_from_slice(&[sp, cp, hi - lo]);
             }
-            Surface::Cone {
-                height,
-                radius,
-                thetamax,
-            } => {
-                let tm = thetamax.to_radians();
-                let (st, ct) = (u * tm).sin_cos();
-                let r = radius * (1.0 - v);
-                Sample {
-                    p: Point3::new(r * ct, r * st, v * height),
-                    dpdu: v3(-r * st * tm, r * ct * tm, 0.0),
-                    dpdv: v3(-radius * ct, -radius * st, height),
-                }
+            Surface::Cone { height, radius, .. } => {
+                f[..2].copy_from_slice(&[radius * (1.0 - v), v * height]);
             }
-            Surface::Cylinder {
-                radius: r,
-                zmin,
-                zmax,
-                thetamax,
-            } => {
-                let tm = thetamax.to_radians();
-                let (st, ct) = (u * tm).sin_cos();
-                Sample {
-                    p: Point3::new(r * ct, r * st, zmin + v * (zmax - zmin)),
-                    dpdu: v3(-r * st * tm, r * ct * tm, 0.0),
-                    dpdv: v3(0.0, 0.0, zmax - zmin),
-                }
-            }
-            Surface::Hyperboloid { p1, p2, thetamax } => {
-                let tm = thetamax.to_radians();
-                let (st, ct) = (u * tm).sin_cos();
-                let q = Point3::new(
-                    p1.x + v * (p2.x - p1.x),
-                    p1.y + v * (p2.y - p1.y),
-                    p1.z + v * (p2.z - p1.z),
-                );
-                let d = p2 - p1;
-                Sample {
-                    p: Point3::new(q.x * ct - q.y * st, q.x * st + q.y * ct, q.z),
-                    dpdu: v3((-q.x * st - q.y * ct) * tm, (q.x * ct - q.y * st) * tm, 0.0),
-                    dpdv: v3(d.x * ct - d.y * st, d.x * st + d.y * ct, d.z),
-                }
+            Surface::Cylinder { zmin, zmax, .. } => f[0] = zmin + v * (zmax - zmin),
+            Surface::Hyperboloid { p1, p2, .. } => {
+                let q = lerp(p1, p2, v);
+                f[..3].copy_from_slice(&[q.x, q.y, q.z]);
             }
             Surface::Paraboloid {
-                rmax,
-                zmin,
-                zmax,
-                thetamax,
+                rmax, zmin, zmax, ..
             } => {
-                let tm = thetamax.to_radians();
-                let (st, ct) = (u * tm).sin_cos();
                 let z = zmin + v * (zmax - zmin);
                 let r = if zmax > 0.0 {
                     rmax * (z / zmax).max(0.0).sqrt()
@@ -163,71 +157,126 @@ impl Surface {
                 } else {
                     0.0
                 };
+                f[..3].copy_from_slice(&[z, r, drdv]);
+            }
+            Surface::Disk { radius, .. } => f[0] = radius * (1.0 - v),
+            Surface::Torus {
+                major,
+                minor,
+                phimin,
+                phimax,
+                ..
+            } => {
+                let (p0, p1) = (phimin.to_radians(), phimax.to_radians());
+                let (sp, cp) = (p0 + v * (p1 - p0)).sin_cos();
+                f[..4].copy_from_slice(&[sp, cp, major + minor * cp, p1 - p0]);
+            }
+            Surface::Bilinear { .. } => f[0] = v,
+            Surface::Bicubic(ref patch) => {
+                let (w, dw) = weights(&patch.vbasis, v);
+                f[..4].copy_from_slice(&w);
+                f[4..].copy_from_slice(&dw);
+            }
+        }
+        Factors(f)
+    }
+
+    /// The point whose factors along `u` and `v` are `fu` and `fv`.
+    pub fn combine(&self, fu: &Factors, fv: &Factors) -> Sample {
+        let (fu, fv) = (&fu.0, &fv.0);
+        let (st, ct, tm) = (fu[0], fu[1], fu[2]);
+        match *self {
+            Surface::Sphere { radius: r, .. } => {
+                let (sp, cp, dphi) = (fv[0], fv[1], fv[2]);
+                Sample {
+                    p: Point3::new(r * ct * cp, r * st * cp, r * sp),
+                    dpdu: v3(-r * st * cp * tm, r * ct * cp * tm, 0.0),
+                    dpdv: v3(-r * ct * sp * dphi, -r * st * sp * dphi, r * cp * dphi),
+                }
+            }
+            Surface::Cone { height, radius, .. } => {
+                let (r, z) = (fv[0], fv[1]);
+                Sample {
+                    p: Point3::new(r * ct, r * st, z),
+                    dpdu: v3(-r * st * tm, r * ct * tm, 0.0),
+                    dpdv: v3(-radius * ct, -radius * st, height),
+                }
+            }
+            Surface::Cylinder {
+                radius: r,
+                zmin,
+                zmax,
+                ..
+            } => Sample {
+                p: Point3::new(r * ct, r * st, fv[0]),
+                dpdu: v3(-r * st * tm, r * ct * tm, 0.0),
+                dpdv: v3(0.0, 0.0, zmax - zmin),
+            },
+            Surface::Hyperboloid { p1, p2, .. } => {
+                let q = Point3::new(fv[0], fv[1], fv[2]);
+                let d = p2 - p1;
+                Sample {
+                    p: Point3::new(q.x * ct - q.y * st, q.x * st + q.y * ct, q.z),
+                    dpdu: v3((-q.x * st - q.y * ct) * tm, (q.x * ct - q.y * st) * tm, 0.0),
+                    dpdv: v3(d.x * ct - d.y * st, d.x * st + d.y * ct, d.z),
+                }
+            }
+            Surface::Paraboloid { zmin, zmax, .. } => {
+                let (z, r, drdv) = (fv[0], fv[1], fv[2]);
                 Sample {
                     p: Point3::new(r * ct, r * st, z),
                     dpdu: v3(-r * st * tm, r * ct * tm, 0.0),
                     dpdv: v3(drdv * ct, drdv * st, zmax - zmin),
                 }
             }
-            Surface::Disk {
-                height,
-                radius,
-                thetamax,
-            } => {
-                let tm = thetamax.to_radians();
-                let (st, ct) = (u * tm).sin_cos();
-                let r = radius * (1.0 - v);
+            Surface::Disk { height, radius, .. } => {
+                let r = fv[0];
                 Sample {
                     p: Point3::new(r * ct, r * st, height),
                     dpdu: v3(-r * st * tm, r * ct * tm, 0.0),
                     dpdv: v3(-radius * ct, -radius * st, 0.0),
                 }
             }
-            Surface::Torus {
-                major,
-                minor,
-                phimin,
-                phimax,
-                thetamax,
-            } => {
-                let tm = thetamax.to_radians();
-                let (p0, p1) = (phimin.to_radians(), phimax.to_radians());
-                let (st, ct) = (u * tm).sin_cos();
-                let phi = p0 + v * (p1 - p0);
-                let (sp, cp) = phi.sin_cos();
-                let r = major + minor * cp;
+            Surface::Torus { minor, .. } => {
+                let (sp, cp, r, dphi) = (fv[0], fv[1], fv[2], fv[3]);
                 Sample {
                     p: Point3::new(r * ct, r * st, minor * sp),
                     dpdu: v3(-r * st * tm, r * ct * tm, 0.0),
                     dpdv: v3(
-                        -minor * sp * ct * (p1 - p0),
-                        -minor * sp * st * (p1 - p0),
-                        minor * cp * (p1 - p0),
+                        -minor * sp * ct * dphi,
+                        -minor * sp * st * dphi,
+                        minor * cp * dphi,
                     ),
                 }
             }
             Surface::Bilinear {
                 corners: [a, b, c, d],
             } => {
-                let lerp = |p: Point3, q: Point3, t: f32| {
-                    Point3::new(
-                        p.x + t * (q.x - p.x),
-                        p.y + t * (q.y - p.y),
-                        p.z + t * (q.z - p.z),
-                    )
-                };
-                let (bottom, top) = (lerp(a, b, u), lerp(c, d, u));
-                let p = lerp(bottom, top, v);
-                let dpdu = (b - a) * (1.0 - v) + (d - c) * v;
+                let bottom = Point3::new(fu[0], fu[1], fu[2]);
+                let top = Point3::new(fu[3], fu[4], fu[5]);
+                let v = fv[0];
                 Sample {
-                    p,
-                    dpdu,
+                    p: lerp(bottom, top, v),
+                    dpdu: (b - a) * (1.0 - v) + (d - c) * v,
                     dpdv: top - bottom,
                 }
             }
-            Surface::Bicubic(ref patch) => patch.eval(u, v),
+            Surface::Bicubic(ref patch) => {
+                let split = |f: &[f32; 8]| -> ([f32; 4], [f32; 4]) {
+                    ([f[0], f[1], f[2], f[3]], [f[4], f[5], f[6], f[7]])
+                };
+                patch.combine(split(fu), split(fv))
+            }
         }
     }
+}
+
+fn lerp(p: Point3, q: Point3, t: f32) -> Point3 {
+    Point3::new(
+        p.x + t * (q.x - p.x),
+        p.y + t * (q.y - p.y),
+        p.z + t * (q.z - p.z),
+    )
 }
 
 #[cfg(test)]

@@ -11,7 +11,7 @@
 //! still reaches it then. Each such split doubles the pieces, so the limit is what keeps a
 //! primitive through the eye (or displaced around it) from splitting without end.
 
-use chiaro_geom::{Piece, Surface};
+use chiaro_geom::{Factors, Piece, Surface};
 use chiaro_math::{Bounds3, Matrix4, Point3, Vector3};
 
 use crate::camera::Camera;
@@ -227,34 +227,41 @@ impl<'a> Planner<'a> {
             Surface::Bilinear { .. } => 2,
             _ => MEASURE,
         };
-        let raster = |s: f32, t: f32| {
-            let u = piece.u[0] + s * (piece.u[1] - piece.u[0]);
-            let v = piece.v[0] + t * (piece.v[1] - piece.v[0]);
+        let surface = &*piece.surface;
+        // The factors of the points on the lines (`Surface::along_u`): each line's own
+        // parameter at every step, the others' at its three lines.
+        let at = |k: usize| k as f32 / (steps - 1) as f32;
+        let u = |s: f32| piece.u[0] + s * (piece.u[1] - piece.u[0]);
+        let v = |t: f32| piece.v[0] + t * (piece.v[1] - piece.v[0]);
+        let lines = [0.0, 0.5, 1.0];
+        let (step_u, line_u): (Vec<Factors>, Vec<Factors>) = (
+            (0..steps).map(|k| surface.along_u(u(at(k)))).collect(),
+            lines.iter().map(|s| surface.along_u(u(*s))).collect(),
+        );
+        let (step_v, line_v): (Vec<Factors>, Vec<Factors>) = (
+            (0..steps).map(|k| surface.along_v(v(at(k)))).collect(),
+            lines.iter().map(|t| surface.along_v(v(*t))).collect(),
+        );
+        let raster = |fu: &Factors, fv: &Factors| {
             self.camera
-                .to_raster(m.transform_point(piece.surface.eval(u, v).p))
+                .to_raster(m.transform_point(surface.combine(fu, fv).p))
         };
-        let length = |along_u: bool| {
-            let mut best: f32 = 0.0;
-            for line in [0.0, 0.5, 1.0] {
-                let mut total: f32 = 0.0;
-                let mut last: Option<(f32, f32)> = None;
-                for k in 0..steps {
-                    let a = k as f32 / (steps - 1) as f32;
-                    let p = if along_u {
-                        raster(a, line)
-                    } else {
-                        raster(line, a)
-                    };
-                    if let Some((qx, qy)) = last {
-                        total += ((p.x - qx).powi(2) + (p.y - qy).powi(2)).sqrt();
-                    }
-                    last = Some((p.x, p.y));
+        let length = |points: &mut dyn Iterator<Item = Point3>| {
+            let mut total: f32 = 0.0;
+            let mut last: Option<Point3> = None;
+            for p in points {
+                if let Some(q) = last {
+                    total += ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
                 }
-                best = best.max(total);
+                last = Some(p);
             }
-            best
+            total
         };
-        (length(true), length(false))
+        let longest = |total: &dyn Fn(usize) -> f32| (0..3).map(total).fold(0.0f32, f32::max);
+        (
+            longest(&|l| length(&mut step_u.iter().map(|fu| raster(fu, &line_v[l])))),
+            longest(&|l| length(&mut step_v.iter().map(|fv| raster(&line_u[l], fv)))),
+        )
     }
 
     /// Plans a piece of primitive number `index` (the whole of it, or a face of a mesh).

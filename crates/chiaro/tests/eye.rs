@@ -99,7 +99,7 @@ fn culled(line: usize, what: &str, pieces: usize, splits: u32) -> String {
 #[test]
 fn a_disk_through_the_eye_ends_and_one_just_in_front_fills_the_view() {
     let (out, stderr) = render(&suite("disk_through").join("scene.rib"), "disk_through");
-    assert_eq!(lines(&stderr), [culled(24, "Disk", 32, 10)]);
+    assert_eq!(lines(&stderr), [culled(24, "Disk", 16, 10)]);
     let frame = |n: usize| read_float_tiff(&out.join(format!("disk_through{n:04}.tif")));
     assert!(frame(3).is_full());
     let areas: Vec<f32> = (1..=5).map(|n| frame(n).area()).collect();
@@ -129,7 +129,7 @@ fn a_displaced_torus_around_the_eye_ends_in_little_memory() {
         &suite("torus_displaced").join("scene.rib"),
         "torus_displaced",
     );
-    assert_eq!(lines(&stderr), [culled(13, "Torus", 440, 10)]);
+    assert_eq!(lines(&stderr), [culled(13, "Torus", 400, 10)]);
     assert_eq!(
         read_float_tiff(&out.join("torus_displaced.tif")).area(),
         0.0
