@@ -1,8 +1,8 @@
 //! Rendering bucket by bucket (RI spec's `Option "limits" "bucketsize"`). Each bucket takes
 //! the jobs whose raster rectangle reaches it (with the margin its pixel filter reaches),
 //! nearest first. A job is shaded the first time a bucket finds it could be seen there: in
-//! front of the farthest opaque surface the bucket's samples hold so far; hidden ones are
-//! never shaded (occlusion culling). A shaded grid is shared by the buckets it reaches and
+//! front of the farthest opaque surface the bucket's samples hold so far within the job's
+//! raster rectangle; hidden ones are never shaded (occlusion culling). A shaded grid is shared by the buckets it reaches and
 //! dropped when the last of them is done, so memory holds the grids around the buckets in
 //! progress, not the frame's.
 //!
@@ -214,12 +214,16 @@ pub fn render(
                     (by + bh) as f32 - 0.5 + hy,
                 ];
                 samples.reset([sx0, sy0, sw, sh], needed);
+                // Occlusion culling: a job is shaded and sampled only where what the
+                // bucket holds opaque so far does not hide all of its rectangle (its
+                // grid's bound once shaded).
                 let mut farthest = f32::INFINITY;
                 for j in &bins[b] {
-                    if jobs[*j].near < farthest {
+                    let job = &jobs[*j];
+                    if job.near < farthest && job.near < samples.deepest(job.rect) {
                         let grid = shared[*j].grid(|| shade(*j));
                         if let Some(grid) = grid.as_ref() {
-                            if grid.near < farthest {
+                            if grid.near < farthest && grid.near < samples.deepest(grid.bound) {
                                 grid.sample(samples);
                                 farthest = samples.farthest();
                             }

@@ -4,7 +4,9 @@
 
 use chiaro_math::Point3;
 
-use crate::samples::{Fragment, Samples};
+use wide::f32x4;
+
+use crate::samples::{Fragment, Samples, LANES};
 
 /// A shaded grid ready to be sampled: its points in raster space (with camera depth), their
 /// colour and opacity, which micropolygons can be seen, and their raster bound.
@@ -74,26 +76,11 @@ impl ShadedGrid {
                 if columns.is_empty() || rows.is_empty() {
                     continue;
                 }
-                let at = |v: &[f32]| k.map(|x| [v[x], v[n + x], v[2 * n + x]]);
-                let (colour, opacity) = (at(&self.ci), at(&self.oi));
-                // Opaque corners make opaque fragments: blending them could round below 1.
-                let opaque = opacity.iter().flatten().all(|o| *o >= 1.0);
-                let blend = |c: &[[f32; 3]; 4], w: [f32; 4]| -> [f32; 3] {
-                    if self.constant {
-                        c[0]
-                    } else {
-                        std::array::from_fn(|q| {
-                            w[0] * c[0][q] + w[1] * c[1][q] + w[2] * c[2][q] + w[3] * c[3][q]
-                        })
-                    }
-                };
                 let quad = Quad::new(&corners);
-                // Depth and colour at each corner, and as planes over each triangle.
-                let values: [[f32; 4]; 4] = std::array::from_fn(|q| {
-                    let c = if self.constant { colour[0] } else { colour[q] };
-                    [corners[q].z, c[0], c[1], c[2]]
-                });
-                let planes = quad.planes(&values);
+                let depth = quad.planes(&corners.map(|c| c.z));
+                // Colours and opacities are gathered at the first sample the micropolygon
+                // covers: most of those a scene hides cover none.
+                let mut shading: Option<Shading> = None;
                 let outline =
                     (columns.len() * rows.len() > OUTLINED).then(|| Outline::new(&corners));
                 for cy in rows {
@@ -108,51 +95,97 @@ impl ShadedGrid {
                             (cells.start.max(columns.start), cells.end.min(columns.end))
                         }
                     };
-                    for cell in cy * row + first..cy * row + last.max(first) {
-                        let (sx, sy) = samples.at(cell);
-                        let Some((t, l0, l1)) = quad.locate(sx, sy) else {
-                            continue;
-                        };
-                        let [b, da, db] = &planes[t];
-                        let v: [f32; 4] = std::array::from_fn(|i| b[i] + da[i] * l0 + db[i] * l1);
-                        let z = v[0];
-                        if z >= samples.nearest(cell) {
-                            continue;
-                        }
-                        let color = [v[1], v[2], v[3]];
-                        if opaque && plain && !self.matte {
-                            samples.cover(cell, z, color);
-                            continue;
-                        }
-                        let weights = Quad::weights(t, l0, l1);
-                        let f = Fragment {
-                            z,
-                            color: if self.matte { [0.0; 3] } else { color },
-                            opacity: if opaque {
-                                [1.0; 3]
-                            } else {
-                                blend(&opacity, weights)
-                            },
-                            extra: 0,
-                            matte: self.matte,
-                        };
-                        if let Some(slot) = samples.add(cell, f) {
-                            if self.matte {
-                                slot.fill(0.0);
+                    let end = cy * row + last.max(first);
+                    let mut lane0 = cy * row + first;
+                    while lane0 < end {
+                        let (x, y, nearest) = samples.lanes(lane0);
+                        let hits = quad.hits(x, y, nearest, &depth);
+                        let valid = (1u32 << (end - lane0).min(LANES)) - 1;
+                        let mut bits = hits.bits & valid;
+                        while bits != 0 {
+                            let q = bits.trailing_zeros() as usize;
+                            bits &= bits - 1;
+                            let cell = lane0 + q;
+                            let t = (hits.second >> q) as usize & 1;
+                            let (z, l0, l1) = (hits.z[q], hits.l0[q], hits.l1[q]);
+                            let sh = shading.get_or_insert_with(|| Shading::new(self, &k, &quad));
+                            let [b, da, db] = &sh.planes[t];
+                            let color: [f32; 3] =
+                                std::array::from_fn(|i| b[i] + da[i] * l0 + db[i] * l1);
+                            if sh.opaque && plain && !self.matte {
+                                samples.cover(cell, z, color);
                                 continue;
                             }
-                            for (c, value) in slot.iter_mut().enumerate() {
-                                let plane = &self.aov[c * n..(c + 1) * n];
-                                *value = if self.constant {
-                                    plane[k[0]]
+                            let weights = Quad::weights(t, l0, l1);
+                            let f = Fragment {
+                                z,
+                                color: if self.matte { [0.0; 3] } else { color },
+                                opacity: if sh.opaque {
+                                    [1.0; 3]
                                 } else {
-                                    (0..4).map(|q| weights[q] * plane[k[q]]).sum()
-                                };
+                                    sh.blend(&sh.opacity, weights, self.constant)
+                                },
+                                extra: 0,
+                                matte: self.matte,
+                            };
+                            if let Some(slot) = samples.add(cell, f) {
+                                if self.matte {
+                                    slot.fill(0.0);
+                                    continue;
+                                }
+                                for (c, value) in slot.iter_mut().enumerate() {
+                                    let plane = &self.aov[c * n..(c + 1) * n];
+                                    *value = if self.constant {
+                                        plane[k[0]]
+                                    } else {
+                                        (0..4).map(|q| weights[q] * plane[k[q]]).sum()
+                                    };
+                                }
                             }
                         }
+                        lane0 += LANES;
                     }
                 }
             }
+        }
+    }
+}
+
+/// A micropolygon's colour and opacity once it covers a sample: at its corners, and the
+/// colour as planes over its triangles.
+struct Shading {
+    opacity: [[f32; 3]; 4],
+    /// Opaque corners make opaque fragments: blending them could round below 1.
+    opaque: bool,
+    planes: [[[f32; 3]; 3]; 2],
+}
+
+impl Shading {
+    fn new(grid: &ShadedGrid, k: &[usize; 4], quad: &Quad) -> Shading {
+        let n = grid.nu * grid.nv;
+        let at = |v: &[f32]| k.map(|x| [v[x], v[n + x], v[2 * n + x]]);
+        let (colour, opacity) = (at(&grid.ci), at(&grid.oi));
+        let colour = if grid.constant {
+            [colour[0]; 4]
+        } else {
+            colour
+        };
+        Shading {
+            opacity,
+            opaque: opacity.iter().flatten().all(|o| *o >= 1.0),
+            planes: quad.planes(&colour),
+        }
+    }
+
+    /// Corner values blended by the weights of a point (the first corner's where the
+    /// shading is constant).
+    fn blend(&self, c: &[[f32; 3]; 4], w: [f32; 4], constant: bool) -> [f32; 3] {
+        if constant {
+            c[0]
+        } else {
+            std::array::from_fn(|q| {
+                w[0] * c[0][q] + w[1] * c[1][q] + w[2] * c[2][q] + w[3] * c[3][q]
+            })
         }
     }
 }
@@ -255,14 +288,49 @@ impl Triangle {
         })
     }
 
-    /// Barycentric weights of `(x, y)`, when inside (edges included).
-    #[inline]
-    fn weights(&self, x: f32, y: f32) -> Option<[f32; 3]> {
-        let (dx, dy) = (x - self.c.0, y - self.c.1);
-        let l0 = self.m[0] * dx + self.m[1] * dy;
-        let l1 = self.m[2] * dx + self.m[3] * dy;
-        let l2 = 1.0 - l0 - l1;
-        (l0 >= 0.0 && l1 >= 0.0 && l2 >= 0.0).then_some([l0, l1, l2])
+    /// The first two barycentric weights of `LANES` points, and which are inside (edges
+    /// included).
+    #[inline(always)]
+    fn lanes(&self, x: f32x4, y: f32x4) -> (f32x4, f32x4, f32x4) {
+        let splat = f32x4::splat;
+        let (dx, dy) = (x - splat(self.c.0), y - splat(self.c.1));
+        let l0 = splat(self.m[0]) * dx + splat(self.m[1]) * dy;
+        let l1 = splat(self.m[2]) * dx + splat(self.m[3]) * dy;
+        let l2 = splat(1.0) - l0 - l1;
+        let zero = splat(0.0);
+        (
+            l0,
+            l1,
+            l0.simd_ge(zero) & l1.simd_ge(zero) & l2.simd_ge(zero),
+        )
+    }
+}
+
+/// What `Quad::hits` finds among `LANES` cells: a bit per lane covered nearer than the
+/// cell's nearest opaque surface, a bit per lane in the second triangle, and per lane the
+/// depth and the triangle's first two weights.
+struct Hits {
+    bits: u32,
+    second: u32,
+    z: [f32; 4],
+    l0: [f32; 4],
+    l1: [f32; 4],
+}
+
+/// A value given at a micropolygon's corners and interpolated over its triangles.
+trait Plane: Copy {
+    fn minus(&self, other: &Self) -> Self;
+}
+
+impl Plane for f32 {
+    fn minus(&self, other: &f32) -> f32 {
+        self - other
+    }
+}
+
+impl Plane for [f32; 3] {
+    fn minus(&self, other: &[f32; 3]) -> [f32; 3] {
+        std::array::from_fn(|i| self[i] - other[i])
     }
 }
 
@@ -282,27 +350,35 @@ impl Quad {
         }
     }
 
-    /// The triangle a point lies in, and its first two barycentric weights.
-    #[inline]
-    fn locate(&self, x: f32, y: f32) -> Option<(usize, f32, f32)> {
-        for (t, triangle) in self.triangles.iter().enumerate() {
-            if let Some([l0, l1, _]) = triangle.and_then(|tri| tri.weights(x, y)) {
-                return Some((t, l0, l1));
-            }
+    /// Which of `LANES` sample positions the quad covers nearer than their `nearest`
+    /// depths, as `locate` and the depth planes `z` find them one by one.
+    #[inline(always)]
+    fn hits(&self, x: f32x4, y: f32x4, nearest: f32x4, z: &[[f32; 3]; 2]) -> Hits {
+        let none = f32x4::splat(0.0);
+        let [(a0, a1, a_in), (b0, b1, b_in)] = self
+            .triangles
+            .map(|t| t.map_or((none, none, none), |t| t.lanes(x, y)));
+        let b_in = b_in & !a_in;
+        let depth = |l0: f32x4, l1: f32x4, [b, da, db]: [f32; 3]| {
+            f32x4::splat(b) + f32x4::splat(da) * l0 + f32x4::splat(db) * l1
+        };
+        let za = depth(a0, a1, z[0]);
+        let zb = depth(b0, b1, z[1]);
+        let zs = a_in.select(za, zb);
+        let hit = (a_in | b_in) & zs.simd_lt(nearest);
+        Hits {
+            bits: hit.to_bitmask(),
+            second: b_in.to_bitmask(),
+            z: zs.to_array(),
+            l0: a_in.select(a0, b0).to_array(),
+            l1: a_in.select(a1, b1).to_array(),
         }
-        None
     }
 
     /// Values at the corners as planes over each triangle: the value at its third corner
     /// and its changes along the first two weights.
-    fn planes(&self, v: &[[f32; 4]; 4]) -> [[[f32; 4]; 3]; 2] {
-        TRIANGLES.map(|[a, b, c]| {
-            [
-                v[c],
-                std::array::from_fn(|i| v[a][i] - v[c][i]),
-                std::array::from_fn(|i| v[b][i] - v[c][i]),
-            ]
-        })
+    fn planes<V: Plane>(&self, v: &[V; 4]) -> [[V; 3]; 2] {
+        TRIANGLES.map(|[a, b, c]| [v[c], v[a].minus(&v[c]), v[b].minus(&v[c])])
     }
 
     /// The weights of the four corners at a point `locate` found.
@@ -326,18 +402,28 @@ mod tests {
             Point3::new(0.0, 2.0, 3.0),
             Point3::new(2.0, 2.0, 4.0),
         ];
-        for (x, y) in [(0.5, 0.2), (1.5, 1.9), (1.0, 1.0), (0.1, 1.5)] {
-            let (t, l0, l1) = Quad::new(&c).locate(x, y).expect("inside");
-            let w = Quad::weights(t, l0, l1);
+        let quad = Quad::new(&c);
+        let z = quad.planes(&c.map(|c| c.z));
+        let (x, y) = ([0.5, 1.5, 1.0, 0.1], [0.2, 1.9, 1.0, 1.5]);
+        let hits = quad.hits(x.into(), y.into(), f32x4::splat(f32::INFINITY), &z);
+        assert_eq!(hits.bits, 0b1111);
+        for q in 0..4 {
+            let t = (hits.second >> q) as usize & 1;
+            let w = Quad::weights(t, hits.l0[q], hits.l1[q]);
             let px: f32 = (0..4).map(|k| w[k] * c[k].x).sum();
             let py: f32 = (0..4).map(|k| w[k] * c[k].y).sum();
+            let pz: f32 = (0..4).map(|k| w[k] * c[k].z).sum();
             assert!(
-                (px - x).abs() < 1e-5
-                    && (py - y).abs() < 1e-5
+                (px - x[q]).abs() < 1e-5
+                    && (py - y[q]).abs() < 1e-5
+                    && (pz - hits.z[q]).abs() < 1e-5
                     && (w.iter().sum::<f32>() - 1.0).abs() < 1e-5
             );
         }
-        assert!(Quad::new(&c).locate(2.5, 1.0).is_none());
-        assert!(Quad::new(&c).locate(-0.1, 1.0).is_none());
+        // Outside, and behind what the cells hold.
+        let (x, y) = ([2.5, -0.1, 1.0, 1.0], [1.0, 1.0, 1.0, 1.0]);
+        let nearest = f32x4::from_array([9.0, 9.0, 2.0, 9.0]);
+        let hits = quad.hits(x.into(), y.into(), nearest, &z);
+        assert_eq!(hits.bits, 0b1000);
     }
 }

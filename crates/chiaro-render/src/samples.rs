@@ -13,6 +13,8 @@
 
 use std::ops::Range;
 
+use wide::f32x4;
+
 /// One surface seen at a sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fragment {
@@ -42,13 +44,17 @@ pub struct Samples {
     pub sx: usize,
     pub sy: usize,
     pub jitter: Jitter,
-    /// Each cell's sample position in raster space, rows of `width · sx` cells.
-    positions: Vec<(f32, f32)>,
+    /// Each cell's sample position in raster space, `x` and `y` apart, rows of
+    /// `width · sx` cells, and `LANES` more cells at the end: the sampler tests `LANES`
+    /// cells at once and may read past the last one it needs.
+    xs: Vec<f32>,
+    ys: Vec<f32>,
     /// Each pixel's pattern, rows of `width` pixels.
     patterns: Vec<usize>,
     /// The nearest opaque surface at each cell (depth infinity while none).
     opaque: Vec<Fragment>,
-    /// Its depth, kept apart for the depth tests and `farthest`.
+    /// Its depth, kept apart for the depth tests and `farthest` (with `LANES` more
+    /// cells, as `xs`).
     depth: Vec<f32>,
     /// Floats of the displays' variables each surface brings.
     pub channels: usize,
@@ -127,6 +133,10 @@ const NOTHING: Fragment = Fragment {
 /// Jittered patterns a pixel can take: enough that neighbouring pixels rarely repeat one.
 pub const PATTERNS: usize = 64;
 
+/// Cells the sampler tests at once, in one vector (`wide`, whose types keep to the
+/// instructions every x86-64 and AArch64 processor has).
+pub const LANES: usize = 4;
+
 /// A hash of a few numbers into [0, 1).
 fn hash(x: u64, y: u64, k: u64, axis: u64) -> f32 {
     let mut h = x << 42 ^ y << 21 ^ k << 2 ^ axis ^ 0x2545_f491_4f6c_dd1d;
@@ -188,7 +198,8 @@ impl Samples {
             sx: jitter.sx,
             sy: jitter.sy,
             jitter,
-            positions: Vec::new(),
+            xs: Vec::new(),
+            ys: Vec::new(),
             patterns: Vec::new(),
             opaque: Vec::new(),
             depth: Vec::new(),
@@ -223,14 +234,15 @@ impl Samples {
         let (sx, sy) = (self.sx, self.sy);
         let count = width * height * sx * sy;
         (self.x0, self.y0, self.width, self.height) = (x0, y0, width, height);
-        self.positions.resize(count, (0.0, 0.0));
+        self.xs.resize(count + LANES, f32::NAN);
+        self.ys.resize(count + LANES, f32::NAN);
         self.patterns.clear();
         for y in y0..y0 + height as isize {
             self.patterns
                 .extend((x0..x0 + width as isize).map(|x| Jitter::pattern(x, y)));
         }
         // Row by row of cells, so no cell index needs a division.
-        let mut cells = self.positions.iter_mut();
+        let mut cells = self.xs.iter_mut().zip(self.ys.iter_mut());
         for (py, line) in self.patterns.chunks_exact(width.max(1)).enumerate() {
             let y = (y0 + py as isize) as f32;
             for j in 0..sy {
@@ -239,8 +251,8 @@ impl Samples {
                     let offsets = &self.jitter.offsets[(p * sy + j) * sx..(p * sy + j + 1) * sx];
                     // Offsets first: `zip` asks its first iterator first, so no cell is
                     // taken once the offsets run out.
-                    for ((ox, oy), cell) in offsets.iter().zip(cells.by_ref()) {
-                        *cell = (x + ox, y + oy);
+                    for ((ox, oy), (cx, cy)) in offsets.iter().zip(cells.by_ref()) {
+                        (*cx, *cy) = (x + ox, y + oy);
                     }
                 }
             }
@@ -252,7 +264,7 @@ impl Samples {
             self.layered.resize(count, false);
         }
         self.depth.clear();
-        self.depth.resize(count, f32::INFINITY);
+        self.depth.resize(count + LANES, f32::INFINITY);
         self.opaque_extra.clear();
         self.opaque_extra.resize(count * self.channels, 0.0);
         self.arena.clear();
@@ -301,13 +313,21 @@ impl Samples {
     /// The raster position of sample `k` of pixel `(x, y)` (inside the rectangle): one
     /// jittered point in each cell of an `sx × sy` grid over the pixel.
     pub fn position(&self, x: isize, y: isize, k: usize) -> (f32, f32) {
-        self.positions[self.index(x, y, k)]
+        self.at(self.index(x, y, k))
     }
 
     /// The raster position of a cell's sample.
     #[inline]
     pub fn at(&self, cell: usize) -> (f32, f32) {
-        self.positions[cell]
+        (self.xs[cell], self.ys[cell])
+    }
+
+    /// The raster positions and nearest opaque depths of the `LANES` cells from `cell`
+    /// on (those past the rectangle's last cell are not cells).
+    #[inline]
+    pub fn lanes(&self, cell: usize) -> (f32x4, f32x4, f32x4) {
+        let four = |v: &[f32]| f32x4::from_array([v[cell], v[cell + 1], v[cell + 2], v[cell + 3]]);
+        (four(&self.xs), four(&self.ys), four(&self.depth))
     }
 
     /// The pattern of pixel `(x, y)` (inside the rectangle).
@@ -351,12 +371,19 @@ impl Samples {
         if self.uncovered > 0 {
             return f32::INFINITY;
         }
-        let (columns, rows) = self.cells(
-            self.needed[0],
-            self.needed[1],
-            self.needed[2],
-            self.needed[3],
-        );
+        self.deepest(self.needed)
+    }
+
+    /// The greatest depth of the nearest opaque surfaces over the needed cells a raster
+    /// rectangle overlaps (infinity where one of them sees none, minus infinity where it
+    /// overlaps none): a surface within the rectangle and beyond that depth is hidden.
+    /// Tested against each job's own rectangle, this hides what lies behind part of a
+    /// bucket, where `farthest` waits for all of it to be covered.
+    pub fn deepest(&self, [x0, y0, x1, y1]: [f32; 4]) -> f32 {
+        let (columns, rows) = self.cells(x0, y0, x1, y1);
+        if columns.is_empty() || rows.is_empty() {
+            return f32::NEG_INFINITY;
+        }
         let row = self.row();
         let mut most = [0.0f32; 8];
         for r in rows {
@@ -370,6 +397,9 @@ impl Samples {
             }
             for z in chunks.remainder() {
                 most[0] = if *z > most[0] { *z } else { most[0] };
+            }
+            if most.contains(&f32::INFINITY) {
+                return f32::INFINITY;
             }
         }
         most.iter().fold(0.0f32, |a, m| a.max(*m))
