@@ -56,22 +56,6 @@ struct Block {
     depth: Vec<f32>,
 }
 
-impl Block {
-    /// The block of `n` pixels that nothing reaches: no colour, alpha or variables, and
-    /// no depth.
-    fn empty(n: usize, channels: usize, depth: bool) -> Block {
-        Block {
-            rgba: vec![0.0; n * 4],
-            extra: if channels > 0 {
-                vec![0.0; n * channels]
-            } else {
-                Vec::new()
-            },
-            depth: if depth { vec![f32::MAX; n] } else { Vec::new() },
-        }
-    }
-}
-
 /// The nearest opaque depth among each pixel's own samples.
 fn depths(samples: &Samples, [x0, y0, width, height]: [usize; 4]) -> Vec<f32> {
     let mut out = Vec::with_capacity(width * height);
@@ -184,84 +168,18 @@ pub fn render(
     }
     let ch = frame.channels;
     let done = AtomicUsize::new(0);
-    let buckets: Vec<(usize, Block)> = (0..nbx * nby)
-        .into_par_iter()
-        .map_init(
-            || Samples::new([0; 4], frame.samples.0, frame.samples.1, ch),
-            |samples, b| {
-                let (bx, by) = (cx0 + b % nbx * size, cy0 + b / nbx * size);
-                let (bw, bh) = (size.min(cx1 - bx), size.min(cy1 - by));
-                if bins[b].is_empty() {
-                    // Nothing reaches it: its samples would all be empty.
-                    if let Some(tell) = progress {
-                        tell(done.fetch_add(1, Ordering::Relaxed) + 1, nbx * nby);
-                    }
-                    return (b, Block::empty(bw * bh, ch, frame.depth));
-                }
-                // The samples the bucket's pixels' filters reach (and their own, for depth),
-                // beyond the image's edges too: an edge pixel's filter is whole.
-                let (rx, ry) = (rx as isize, ry as isize);
-                let (sx0, sy0) = (bx as isize - rx, by as isize - ry);
-                let (sw, sh) = ((bw as isize) + 2 * rx, (bh as isize) + 2 * ry);
-                let (hx, hy) = (
-                    (frame.filter.xwidth * 0.5).max(0.5),
-                    (frame.filter.ywidth * 0.5).max(0.5),
-                );
-                let needed = [
-                    bx as f32 + 0.5 - hx,
-                    by as f32 + 0.5 - hy,
-                    (bx + bw) as f32 - 0.5 + hx,
-                    (by + bh) as f32 - 0.5 + hy,
-                ];
-                samples.reset([sx0, sy0, sw, sh], needed);
-                // Occlusion culling: a job is shaded and sampled only where what the
-                // bucket holds opaque so far does not hide all of its rectangle (its
-                // grid's bound once shaded).
-                let mut farthest = f32::INFINITY;
-                for j in &bins[b] {
-                    let job = &jobs[*j];
-                    if job.near < farthest && job.near < samples.deepest(job.rect) {
-                        let grid = shared[*j].grid(|| shade(*j));
-                        if let Some(grid) = grid.as_ref() {
-                            if grid.near < farthest && grid.near < samples.deepest(grid.bound) {
-                                grid.sample(samples);
-                                farthest = samples.farthest();
-                            }
-                        }
-                    }
-                    shared[*j].done();
-                }
-                let (colours, extra) = samples.resolve();
-                let rect = [bx, by, bw, bh];
-                let block = Block {
-                    rgba: spread.apply_rgba(samples, &colours, rect),
-                    extra: if ch > 0 {
-                        spread.apply(samples, &extra, ch, rect)
-                    } else {
-                        Vec::new()
-                    },
-                    depth: if frame.depth {
-                        depths(samples, rect)
-                    } else {
-                        Vec::new()
-                    },
-                };
-                if let Some(tell) = progress {
-                    tell(done.fetch_add(1, Ordering::Relaxed) + 1, nbx * nby);
-                }
-                (b, block)
-            },
-        )
-        .collect();
-    let mut pixels = Pixels {
+    // Each bucket's block goes into the frame's pixels as soon as it is done, so the
+    // frame is held once, not once more in blocks waiting to be put together.
+    let pixels = Mutex::new(Pixels {
         rgba: vec![[0.0; 4]; cw * chh],
         extra: vec![0.0; cw * chh * ch],
         depth: frame.depth.then(|| vec![f32::MAX; cw * chh]),
         channels: Vec::new(),
-    };
-    for (b, block) in buckets {
+    });
+    let put = |b: usize, block: Block| {
         let (bx, by) = (b % nbx * size, b / nbx * size);
         let bw = size.min(cw - bx);
+        let mut pixels = pixels.lock().unwrap_or_else(PoisonError::into_inner);
         for (k, p) in block.rgba.chunks_exact(4).enumerate() {
             let at = (by + k / bw) * cw + bx + k % bw;
             pixels.rgba[at] = [p[0], p[1], p[2], p[3]];
@@ -273,6 +191,72 @@ pub fn render(
                 depth[at] = block.depth[k];
             }
         }
-    }
-    pixels
+    };
+    (0..nbx * nby).into_par_iter().for_each_init(
+        || Samples::new([0; 4], frame.samples.0, frame.samples.1, ch),
+        |samples, b| {
+            let (bx, by) = (cx0 + b % nbx * size, cy0 + b / nbx * size);
+            let (bw, bh) = (size.min(cx1 - bx), size.min(cy1 - by));
+            if bins[b].is_empty() {
+                // Nothing reaches it: its pixels stay as the frame began them, empty.
+                if let Some(tell) = progress {
+                    tell(done.fetch_add(1, Ordering::Relaxed) + 1, nbx * nby);
+                }
+                return;
+            }
+            // The samples the bucket's pixels' filters reach (and their own, for depth),
+            // beyond the image's edges too: an edge pixel's filter is whole.
+            let (rx, ry) = (rx as isize, ry as isize);
+            let (sx0, sy0) = (bx as isize - rx, by as isize - ry);
+            let (sw, sh) = ((bw as isize) + 2 * rx, (bh as isize) + 2 * ry);
+            let (hx, hy) = (
+                (frame.filter.xwidth * 0.5).max(0.5),
+                (frame.filter.ywidth * 0.5).max(0.5),
+            );
+            let needed = [
+                bx as f32 + 0.5 - hx,
+                by as f32 + 0.5 - hy,
+                (bx + bw) as f32 - 0.5 + hx,
+                (by + bh) as f32 - 0.5 + hy,
+            ];
+            samples.reset([sx0, sy0, sw, sh], needed);
+            // Occlusion culling: a job is shaded and sampled only where what the
+            // bucket holds opaque so far does not hide all of its rectangle (its
+            // grid's bound once shaded).
+            let mut farthest = f32::INFINITY;
+            for j in &bins[b] {
+                let job = &jobs[*j];
+                if job.near < farthest && job.near < samples.deepest(job.rect) {
+                    let grid = shared[*j].grid(|| shade(*j));
+                    if let Some(grid) = grid.as_ref() {
+                        if grid.near < farthest && grid.near < samples.deepest(grid.bound) {
+                            grid.sample(samples);
+                            farthest = samples.farthest();
+                        }
+                    }
+                }
+                shared[*j].done();
+            }
+            let (colours, extra) = samples.resolve();
+            let rect = [bx, by, bw, bh];
+            let block = Block {
+                rgba: spread.apply_rgba(samples, &colours, rect),
+                extra: if ch > 0 {
+                    spread.apply(samples, &extra, ch, rect)
+                } else {
+                    Vec::new()
+                },
+                depth: if frame.depth {
+                    depths(samples, rect)
+                } else {
+                    Vec::new()
+                },
+            };
+            if let Some(tell) = progress {
+                tell(done.fetch_add(1, Ordering::Relaxed) + 1, nbx * nby);
+            }
+            put(b, block);
+        },
+    );
+    pixels.into_inner().unwrap_or_else(PoisonError::into_inner)
 }

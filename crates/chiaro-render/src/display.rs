@@ -11,6 +11,7 @@
 
 use std::fs::File;
 use std::io::BufWriter;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
@@ -220,13 +221,31 @@ fn write_channels(
 
 /// The film's values in `chans`, quantized, row by row.
 /// Rows are quantized in parallel: dither makes it a hash per value.
-fn samples(film: &Film, q: &Quantize, chans: &[usize], straight: bool) -> Vec<f32> {
+fn samples<T: Copy + Default + Send>(
+    film: &Film,
+    q: &Quantize,
+    chans: &[usize],
+    straight: bool,
+    store: impl Fn(f32) -> T + Sync,
+) -> Vec<T> {
+    rows(film, q, chans, (straight, &store), 0..film.height)
+}
+
+/// `samples` of the film's rows `ys` only.
+fn rows<T: Copy + Default + Send>(
+    film: &Film,
+    q: &Quantize,
+    chans: &[usize],
+    (straight, store): (bool, &(dyn Fn(f32) -> T + Sync)),
+    ys: Range<usize>,
+) -> Vec<T> {
     let (w, n) = (film.width, chans.len());
-    let mut out = vec![0.0; film.pixels.len() * n];
+    let mut out = vec![T::default(); ys.len() * w * n];
     if w == 0 || n == 0 {
         return out;
     }
-    out.par_chunks_mut(w * n).enumerate().for_each(|(y, row)| {
+    out.par_chunks_mut(w * n).enumerate().for_each(|(r, row)| {
+        let y = ys.start + r;
         for (x, values) in row.chunks_exact_mut(n).enumerate() {
             let i = y * w + x;
             let alpha = film.pixels[i][3];
@@ -235,23 +254,25 @@ fn samples(film: &Film, q: &Quantize, chans: &[usize], straight: bool) -> Vec<f3
                 if straight && c < 3 && alpha > 0.0 && alpha < 1.0 {
                     v /= alpha;
                 }
-                *value = quantize(v, q, film.origin.0 + x, film.origin.1 + y, c);
+                *value = store(quantize(v, q, film.origin.0 + x, film.origin.1 + y, c));
             }
         }
     });
     out
 }
 
+/// Writes the film as TIFF strips, each quantized straight into the file's type as it
+/// is written: a float copy of an HD frame would be 44 MB, and an 8-bit one 11 MB.
 fn write_tiff(path: &Path, film: &Film, q: &Quantize, chans: &[usize]) -> Result<(), String> {
     use tiff::encoder::{colortype, TiffEncoder};
     use tiff::tags::Tag;
     let file = File::create(path).map_err(|e| e.to_string())?;
     let mut enc = TiffEncoder::new(BufWriter::new(file)).map_err(|e| e.to_string())?;
     let (w, h) = (film.width as u32, film.height as u32);
-    let values = samples(film, q, chans, false);
     let alpha = chans == [0, 1, 2, 3];
+    let row = film.width * chans.len();
     macro_rules! image {
-        ($ty:ty, $data:expr) => {{
+        ($ty:ty, $store:expr) => {{
             let mut image = enc.new_image::<$ty>(w, h).map_err(|e| e.to_string())?;
             if alpha {
                 // Associated (premultiplied) alpha, as RenderMan's pixels are.
@@ -260,21 +281,26 @@ fn write_tiff(path: &Path, film: &Film, q: &Quantize, chans: &[usize]) -> Result
                     .write_tag(Tag::ExtraSamples, &[1u16][..])
                     .map_err(|e| e.to_string())?;
             }
-            image.write_data($data).map_err(|e| e.to_string())
+            let mut y = 0;
+            while let count @ 1.. = image.next_strip_sample_count() as usize {
+                let strip = rows(film, q, chans, (false, &$store), y..y + count / row);
+                image.write_strip(&strip).map_err(|e| e.to_string())?;
+                y += count / row;
+            }
+            image.finish().map_err(|e| e.to_string())
         }};
     }
-    let bytes = |v: &[f32]| -> Vec<u8> { v.iter().map(|x| *x as u8).collect() };
-    let words = |v: &[f32]| -> Vec<u16> { v.iter().map(|x| *x as u16).collect() };
+    let (floats, bytes, words) = (|v: f32| v, |v: f32| v as u8, |v: f32| v as u16);
     match (q.one, chans.len()) {
-        (0, 4) => image!(colortype::RGBA32Float, &values),
-        (0, 3) => image!(colortype::RGB32Float, &values),
-        (0, _) => image!(colortype::Gray32Float, &values),
-        (one, 4) if one <= 255 => image!(colortype::RGBA8, &bytes(&values)),
-        (one, 3) if one <= 255 => image!(colortype::RGB8, &bytes(&values)),
-        (one, _) if one <= 255 => image!(colortype::Gray8, &bytes(&values)),
-        (_, 4) => image!(colortype::RGBA16, &words(&values)),
-        (_, 3) => image!(colortype::RGB16, &words(&values)),
-        _ => image!(colortype::Gray16, &words(&values)),
+        (0, 4) => image!(colortype::RGBA32Float, floats),
+        (0, 3) => image!(colortype::RGB32Float, floats),
+        (0, _) => image!(colortype::Gray32Float, floats),
+        (one, 4) if one <= 255 => image!(colortype::RGBA8, bytes),
+        (one, 3) if one <= 255 => image!(colortype::RGB8, bytes),
+        (one, _) if one <= 255 => image!(colortype::Gray8, bytes),
+        (_, 4) => image!(colortype::RGBA16, words),
+        (_, 3) => image!(colortype::RGB16, words),
+        _ => image!(colortype::Gray16, words),
     }
 }
 
@@ -338,14 +364,13 @@ fn write_png(path: &Path, film: &Film, q: &Quantize, chans: &[usize]) -> Result<
     } else {
         png::BitDepth::Eight
     });
-    let values = samples(film, &q, chans, true);
     let data: Vec<u8> = if deep {
-        values
+        samples(film, &q, chans, true, |v| v as u16)
             .iter()
-            .flat_map(|v| (*v as u16).to_be_bytes())
+            .flat_map(|v| v.to_be_bytes())
             .collect()
     } else {
-        values.iter().map(|v| *v as u8).collect()
+        samples(film, &q, chans, true, |v| v as u8)
     };
     let mut writer = enc.write_header().map_err(|e| e.to_string())?;
     writer.write_image_data(&data).map_err(|e| e.to_string())?;

@@ -227,14 +227,20 @@ impl Renderer {
         let options = self.options.clone();
         let mut stats = crate::stats::FrameStats::default();
         let [x0, y0, x1, y1] = options.camera.crop_pixels();
-        let mut film = Film::empty(x1 - x0, y1 - y0);
-        film.origin = (x0, y0);
-        if let Some(pixels) = self.render_world(ctx, &options, &mut stats) {
-            film.pixels = pixels.rgba;
-            film.extra = pixels.extra;
-            film.depth = pixels.depth;
-            film.channels = pixels.channels;
-        }
+        // The film takes the rendered pixels over rather than being made empty first: an
+        // HD frame's colours alone are 44 MB.
+        let rendered = self.render_world(ctx, &options, &mut stats);
+        let mut film = match rendered {
+            Some(pixels) => Film {
+                pixels: pixels.rgba,
+                extra: pixels.extra,
+                depth: pixels.depth,
+                channels: pixels.channels,
+                ..Film::empty(0, 0)
+            },
+            None => Film::empty(x1 - x0, y1 - y0),
+        };
+        (film.width, film.height, film.origin) = (x1 - x0, y1 - y0, (x0, y0));
         let start = std::time::Instant::now();
         if let Some(imager) = &options.imager {
             let mut services = FrameServices {
