@@ -65,7 +65,14 @@ impl ShadedGrid {
                     (j + 1) * nu + i,
                     (j + 1) * nu + i + 1,
                 ];
-                let corners = k.map(|x| self.raster[x]);
+                // Arrays built out rather than by `map`, which the optimiser left as calls
+                // here, the hottest loop of a render.
+                let corners = [
+                    self.raster[k[0]],
+                    self.raster[k[1]],
+                    self.raster[k[2]],
+                    self.raster[k[3]],
+                ];
                 let (x0, x1) = corners.iter().fold((f32::MAX, f32::MIN), |(lo, hi), c| {
                     (less(lo, c.x), more(hi, c.x))
                 });
@@ -77,7 +84,6 @@ impl ShadedGrid {
                     continue;
                 }
                 let quad = Quad::new(&corners);
-                let depth = quad.planes(&corners.map(|c| c.z));
                 // Colours and opacities are gathered at the first sample the micropolygon
                 // covers: most of those a scene hides cover none.
                 let mut shading: Option<Shading> = None;
@@ -99,19 +105,24 @@ impl ShadedGrid {
                     let mut lane0 = cy * row + first;
                     while lane0 < end {
                         let (x, y, nearest) = samples.lanes(lane0);
-                        let hits = quad.hits(x, y, nearest, &depth);
+                        let hits = quad.hits(x, y, nearest);
                         let valid = (1u32 << (end - lane0).min(LANES)) - 1;
                         let mut bits = hits.bits & valid;
+                        if bits == 0 {
+                            lane0 += LANES;
+                            continue;
+                        }
+                        let sh = shading.get_or_insert_with(|| Shading::new(self, &k));
+                        let colours = sh.colours(&hits);
+                        let (zs, l0s, l1s) =
+                            (hits.z.to_array(), hits.l0.to_array(), hits.l1.to_array());
                         while bits != 0 {
                             let q = bits.trailing_zeros() as usize;
                             bits &= bits - 1;
                             let cell = lane0 + q;
                             let t = (hits.second >> q) as usize & 1;
-                            let (z, l0, l1) = (hits.z[q], hits.l0[q], hits.l1[q]);
-                            let sh = shading.get_or_insert_with(|| Shading::new(self, &k, &quad));
-                            let [b, da, db] = &sh.planes[t];
-                            let color: [f32; 3] =
-                                std::array::from_fn(|i| b[i] + da[i] * l0 + db[i] * l1);
+                            let (z, l0, l1) = (zs[q], l0s[q], l1s[q]);
+                            let color = [colours[0][q], colours[1][q], colours[2][q]];
                             if sh.opaque && plain && !self.matte {
                                 samples.cover(cell, z, color);
                                 continue;
@@ -161,7 +172,7 @@ struct Shading {
 }
 
 impl Shading {
-    fn new(grid: &ShadedGrid, k: &[usize; 4], quad: &Quad) -> Shading {
+    fn new(grid: &ShadedGrid, k: &[usize; 4]) -> Shading {
         let n = grid.nu * grid.nv;
         let at = |v: &[f32]| k.map(|x| [v[x], v[n + x], v[2 * n + x]]);
         let (colour, opacity) = (at(&grid.ci), at(&grid.oi));
@@ -173,8 +184,24 @@ impl Shading {
         Shading {
             opacity,
             opaque: opacity.iter().flatten().all(|o| *o >= 1.0),
-            planes: quad.planes(&colour),
+            planes: planes(&colour),
         }
+    }
+
+    /// The colour at each of `LANES` points `hits` found, per channel.
+    #[inline(always)]
+    fn colours(&self, hits: &Hits) -> [[f32; 4]; 3] {
+        let [[b0, da0, db0], [b1, da1, db1]] = &self.planes;
+        let plane = |a: f32, b: f32| hits.first.select(f32x4::splat(a), f32x4::splat(b));
+        let channel = |i: usize| {
+            let (b, da, db) = (
+                plane(b0[i], b1[i]),
+                plane(da0[i], da1[i]),
+                plane(db0[i], db1[i]),
+            );
+            (b + da * hits.l0 + db * hits.l1).to_array()
+        };
+        [channel(0), channel(1), channel(2)]
     }
 
     /// Corner values blended by the weights of a point (the first corner's where the
@@ -263,41 +290,43 @@ impl Outline {
 }
 
 /// A triangle ready for point tests: its third corner and the inverse of the matrix of its
-/// edges, so barycentric weights are two multiply-adds each (`None` when degenerate).
+/// edges, so barycentric weights are two multiply-adds each, each number in every lane.
+/// A degenerate triangle's inverse is NaN, so no point is inside it. The numbers are put
+/// in lanes as they are worked out: gathered from memory written a moment before, they
+/// stalled the loads of the first test of each micropolygon.
 #[derive(Clone, Copy)]
 struct Triangle {
-    c: (f32, f32),
-    m: [f32; 4],
+    cx: f32x4,
+    cy: f32x4,
+    m: [f32x4; 4],
 }
 
 impl Triangle {
-    fn new(a: Point3, b: Point3, c: Point3) -> Option<Triangle> {
+    fn new(a: Point3, b: Point3, c: Point3) -> Triangle {
         let d = (b.y - c.y) * (a.x - c.x) + (c.x - b.x) * (a.y - c.y);
-        if d.abs() < 1e-12 {
-            return None;
-        }
-        let inv = 1.0 / d;
-        Some(Triangle {
-            c: (c.x, c.y),
+        let inv = if d.abs() < 1e-12 { f32::NAN } else { 1.0 / d };
+        let splat = f32x4::splat;
+        Triangle {
+            cx: splat(c.x),
+            cy: splat(c.y),
             m: [
-                (b.y - c.y) * inv,
-                (c.x - b.x) * inv,
-                (c.y - a.y) * inv,
-                (a.x - c.x) * inv,
+                splat((b.y - c.y) * inv),
+                splat((c.x - b.x) * inv),
+                splat((c.y - a.y) * inv),
+                splat((a.x - c.x) * inv),
             ],
-        })
+        }
     }
 
     /// The first two barycentric weights of `LANES` points, and which are inside (edges
     /// included).
     #[inline(always)]
     fn lanes(&self, x: f32x4, y: f32x4) -> (f32x4, f32x4, f32x4) {
-        let splat = f32x4::splat;
-        let (dx, dy) = (x - splat(self.c.0), y - splat(self.c.1));
-        let l0 = splat(self.m[0]) * dx + splat(self.m[1]) * dy;
-        let l1 = splat(self.m[2]) * dx + splat(self.m[3]) * dy;
-        let l2 = splat(1.0) - l0 - l1;
-        let zero = splat(0.0);
+        let (dx, dy) = (x - self.cx, y - self.cy);
+        let l0 = self.m[0] * dx + self.m[1] * dy;
+        let l1 = self.m[2] * dx + self.m[3] * dy;
+        let l2 = f32x4::splat(1.0) - l0 - l1;
+        let zero = f32x4::splat(0.0);
         (
             l0,
             l1,
@@ -307,14 +336,23 @@ impl Triangle {
 }
 
 /// What `Quad::hits` finds among `LANES` cells: a bit per lane covered nearer than the
-/// cell's nearest opaque surface, a bit per lane in the second triangle, and per lane the
-/// depth and the triangle's first two weights.
+/// cell's nearest opaque surface, a bit per lane in the second triangle (a mask of those
+/// in the first), and per lane the depth and the triangle's first two weights.
 struct Hits {
     bits: u32,
     second: u32,
-    z: [f32; 4],
-    l0: [f32; 4],
-    l1: [f32; 4],
+    /// The lanes in the first triangle, as a mask.
+    first: f32x4,
+    z: f32x4,
+    l0: f32x4,
+    l1: f32x4,
+}
+
+/// Values at a micropolygon's corners as planes over each of its triangles: the value at
+/// the triangle's third corner and its changes along the first two weights.
+fn planes<V: Plane>(v: &[V; 4]) -> [[V; 3]; 2] {
+    let plane = |[a, b, c]: [usize; 3]| [v[c], v[a].minus(&v[c]), v[b].minus(&v[c])];
+    [plane(TRIANGLES[0]), plane(TRIANGLES[1])]
 }
 
 /// A value given at a micropolygon's corners and interpolated over its triangles.
@@ -330,14 +368,16 @@ impl Plane for f32 {
 
 impl Plane for [f32; 3] {
     fn minus(&self, other: &[f32; 3]) -> [f32; 3] {
-        std::array::from_fn(|i| self[i] - other[i])
+        [self[0] - other[0], self[1] - other[1], self[2] - other[2]]
     }
 }
 
 /// A micropolygon (corners `0 1` along u, `2 3` the next row) as the triangles `0 1 3`
 /// and `0 3 2`.
 struct Quad {
-    triangles: [Option<Triangle>; 2],
+    triangles: [Triangle; 2],
+    /// Depth as a plane over each triangle (`planes`), in lanes.
+    depth: [[f32x4; 3]; 2],
 }
 
 /// Each triangle's corners, in the order of its barycentric weights.
@@ -345,40 +385,37 @@ const TRIANGLES: [[usize; 3]; 2] = [[0, 1, 3], [0, 3, 2]];
 
 impl Quad {
     fn new(c: &[Point3; 4]) -> Quad {
+        let z = planes(&[c[0].z, c[1].z, c[2].z, c[3].z]);
+        let lanes = |[b, da, db]: [f32; 3]| [f32x4::splat(b), f32x4::splat(da), f32x4::splat(db)];
         Quad {
-            triangles: TRIANGLES.map(|[a, b, d]| Triangle::new(c[a], c[b], c[d])),
+            triangles: [
+                Triangle::new(c[0], c[1], c[3]),
+                Triangle::new(c[0], c[3], c[2]),
+            ],
+            depth: [lanes(z[0]), lanes(z[1])],
         }
     }
 
     /// Which of `LANES` sample positions the quad covers nearer than their `nearest`
-    /// depths, as `locate` and the depth planes `z` find them one by one.
+    /// depths: the first triangle a point is in gives its weights and depth.
     #[inline(always)]
-    fn hits(&self, x: f32x4, y: f32x4, nearest: f32x4, z: &[[f32; 3]; 2]) -> Hits {
-        let none = f32x4::splat(0.0);
-        let [(a0, a1, a_in), (b0, b1, b_in)] = self
-            .triangles
-            .map(|t| t.map_or((none, none, none), |t| t.lanes(x, y)));
+    fn hits(&self, x: f32x4, y: f32x4, nearest: f32x4) -> Hits {
+        let (a0, a1, a_in) = self.triangles[0].lanes(x, y);
+        let (b0, b1, b_in) = self.triangles[1].lanes(x, y);
         let b_in = b_in & !a_in;
-        let depth = |l0: f32x4, l1: f32x4, [b, da, db]: [f32; 3]| {
-            f32x4::splat(b) + f32x4::splat(da) * l0 + f32x4::splat(db) * l1
-        };
-        let za = depth(a0, a1, z[0]);
-        let zb = depth(b0, b1, z[1]);
+        let depth = |l0: f32x4, l1: f32x4, [b, da, db]: &[f32x4; 3]| *b + *da * l0 + *db * l1;
+        let za = depth(a0, a1, &self.depth[0]);
+        let zb = depth(b0, b1, &self.depth[1]);
         let zs = a_in.select(za, zb);
         let hit = (a_in | b_in) & zs.simd_lt(nearest);
         Hits {
             bits: hit.to_bitmask(),
             second: b_in.to_bitmask(),
-            z: zs.to_array(),
-            l0: a_in.select(a0, b0).to_array(),
-            l1: a_in.select(a1, b1).to_array(),
+            first: a_in,
+            z: zs,
+            l0: a_in.select(a0, b0),
+            l1: a_in.select(a1, b1),
         }
-    }
-
-    /// Values at the corners as planes over each triangle: the value at its third corner
-    /// and its changes along the first two weights.
-    fn planes<V: Plane>(&self, v: &[V; 4]) -> [[V; 3]; 2] {
-        TRIANGLES.map(|[a, b, c]| [v[c], v[a].minus(&v[c]), v[b].minus(&v[c])])
     }
 
     /// The weights of the four corners at a point `locate` found.
@@ -403,27 +440,26 @@ mod tests {
             Point3::new(2.0, 2.0, 4.0),
         ];
         let quad = Quad::new(&c);
-        let z = quad.planes(&c.map(|c| c.z));
         let (x, y) = ([0.5, 1.5, 1.0, 0.1], [0.2, 1.9, 1.0, 1.5]);
-        let hits = quad.hits(x.into(), y.into(), f32x4::splat(f32::INFINITY), &z);
+        let hits = quad.hits(x.into(), y.into(), f32x4::splat(f32::INFINITY));
         assert_eq!(hits.bits, 0b1111);
         for q in 0..4 {
             let t = (hits.second >> q) as usize & 1;
-            let w = Quad::weights(t, hits.l0[q], hits.l1[q]);
+            let w = Quad::weights(t, hits.l0.to_array()[q], hits.l1.to_array()[q]);
             let px: f32 = (0..4).map(|k| w[k] * c[k].x).sum();
             let py: f32 = (0..4).map(|k| w[k] * c[k].y).sum();
             let pz: f32 = (0..4).map(|k| w[k] * c[k].z).sum();
             assert!(
                 (px - x[q]).abs() < 1e-5
                     && (py - y[q]).abs() < 1e-5
-                    && (pz - hits.z[q]).abs() < 1e-5
+                    && (pz - hits.z.to_array()[q]).abs() < 1e-5
                     && (w.iter().sum::<f32>() - 1.0).abs() < 1e-5
             );
         }
         // Outside, and behind what the cells hold.
         let (x, y) = ([2.5, -0.1, 1.0, 1.0], [1.0, 1.0, 1.0, 1.0]);
         let nearest = f32x4::from_array([9.0, 9.0, 2.0, 9.0]);
-        let hits = quad.hits(x.into(), y.into(), nearest, &z);
+        let hits = quad.hits(x.into(), y.into(), nearest);
         assert_eq!(hits.bits, 0b1000);
     }
 }

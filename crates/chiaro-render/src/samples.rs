@@ -326,7 +326,10 @@ impl Samples {
     /// on (those past the rectangle's last cell are not cells).
     #[inline]
     pub fn lanes(&self, cell: usize) -> (f32x4, f32x4, f32x4) {
-        let four = |v: &[f32]| f32x4::from_array([v[cell], v[cell + 1], v[cell + 2], v[cell + 3]]);
+        let four = |v: &[f32]| {
+            let lanes: [f32; LANES] = v[cell..cell + LANES].try_into().expect("LANES cells");
+            f32x4::from_array(lanes)
+        };
         (four(&self.xs), four(&self.ys), four(&self.depth))
     }
 
