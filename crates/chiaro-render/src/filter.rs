@@ -3,6 +3,7 @@
 //! centred on the pixel.
 
 use std::ops::Range;
+use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::samples::{Jitter, Samples, PATTERNS};
 
@@ -114,9 +115,11 @@ impl Filter {
             .collect();
         Spread {
             reach: (rx, ry),
+            sx: jitter.sx,
             weights,
             ranges,
             sums,
+            placed: Mutex::new(Vec::new()),
         }
     }
 
@@ -129,6 +132,9 @@ impl Filter {
     }
 }
 
+/// A spread's weights with each sample's cell from its pixel's first, as `(cell, weight)`.
+type Placed = Arc<Vec<(u32, f32)>>;
+
 /// A filter's weights for the samples of each jitter pattern at each pixel offset, so
 /// filtering is multiplying and adding.
 pub struct Spread {
@@ -137,12 +143,35 @@ pub struct Spread {
     /// the pixel filtered (rows from `-reach.1`, `dx` fastest): `ranges` of `weights`.
     weights: Vec<(usize, f32)>,
     ranges: Vec<(usize, usize)>,
+    /// Samples across a pixel.
+    sx: usize,
+    /// `weights` with each sample's cell from its pixel's first, for the rows of cells
+    /// that sample buffers have had (a frame's buckets have one or two widths): the
+    /// filter's inner loop then reads a cell and a weight and adds.
+    placed: Mutex<Vec<(usize, Placed)>>,
     /// The sum of each range's weights, so a pixel's total takes one addition per
     /// neighbour instead of one per sample.
     sums: Vec<f32>,
 }
 
 impl Spread {
+    /// `weights` placed for a sample buffer whose rows are `row` cells long.
+    fn placed(&self, row: usize) -> Placed {
+        let mut placed = self.placed.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some((_, cells)) = placed.iter().find(|(r, _)| *r == row) {
+            return Arc::clone(cells);
+        }
+        let sx = self.sx;
+        let cells: Placed = Arc::new(
+            self.weights
+                .iter()
+                .map(|&(k, w)| (((k / sx) * row + k % sx) as u32, w))
+                .collect(),
+        );
+        placed.push((row, Arc::clone(&cells)));
+        cells
+    }
+
     /// Filters the resolved colour and alpha of a rectangle's samples (in `samples`' cell
     /// order) into the pixels of the rectangle `x0, y0, width, height` of the image, which
     /// should lie inside it with the filter's reach (a pixel whose reach the samples miss
@@ -153,18 +182,19 @@ impl Spread {
         let mut out = vec![0.0; width * height * 4];
         self.each_pixel(samples, rect, |at, sources| {
             let mut sum = [[0.0f32; 4]; 2];
-            let total = sources.each(|base, within, weights| {
+            let total = sources.each(|base, weights| {
+                let cells = &values[base..];
                 let mut pairs = weights.chunks_exact(2);
                 for pair in &mut pairs {
                     for (acc, &(k, w)) in sum.iter_mut().zip(pair) {
-                        let v = &values[base + within[k]];
+                        let v = &cells[k as usize];
                         for q in 0..4 {
                             acc[q] += w * v[q];
                         }
                     }
                 }
                 for &(k, w) in pairs.remainder() {
-                    let v = &values[base + within[k]];
+                    let v = &cells[k as usize];
                     for q in 0..4 {
                         sum[0][q] += w * v[q];
                     }
@@ -193,9 +223,9 @@ impl Spread {
         let mut sum = vec![0.0f32; stride];
         self.each_pixel(samples, rect, |at, sources| {
             sum.fill(0.0);
-            let total = sources.each(|base, within, weights| {
+            let total = sources.each(|base, weights| {
                 for &(k, w) in weights {
-                    let cell = base + within[k];
+                    let cell = base + k as usize;
                     let v = &values[cell * stride..(cell + 1) * stride];
                     for (acc, v) in sum.iter_mut().zip(v) {
                         *acc += w * v;
@@ -223,18 +253,14 @@ impl Spread {
         let (rx, ry) = (self.reach.0 as isize, self.reach.1 as isize);
         let (ax, ay) = (samples.x0, samples.y0);
         let (bx, by) = (ax + samples.width as isize, ay + samples.height as isize);
-        // Each sample's cell from its pixel's first.
-        let sx = samples.sx;
-        let within: Vec<usize> = (0..sx * samples.sy)
-            .map(|k| (k / sx) * samples.row() + k % sx)
-            .collect();
+        let placed = self.placed(samples.row());
         for y in y0..y0 + height {
             for x in x0..x0 + width {
                 let (px, py) = (x as isize, y as isize);
                 let sources = Sources {
                     spread: self,
                     samples,
-                    within: &within,
+                    placed: &placed,
                     x: px,
                     y: py,
                     columns: (px - rx).max(ax)..(px + rx + 1).min(bx),
@@ -250,8 +276,8 @@ impl Spread {
 struct Sources<'a> {
     spread: &'a Spread,
     samples: &'a Samples,
-    /// Each sample's cell from its pixel's first.
-    within: &'a [usize],
+    /// The spread's weights with each sample's cell from its pixel's first.
+    placed: &'a [(u32, f32)],
     x: isize,
     y: isize,
     columns: Range<isize>,
@@ -278,15 +304,15 @@ impl Sources<'_> {
         }
     }
 
-    /// Calls `add` with each pixel's first cell, each sample's cell from that one, and the
-    /// samples that count with their weights; gives the sum of all the weights (0 where no
+    /// Calls `add` with each pixel's first cell and the samples that count, by their cell
+    /// from that one, with their weights; gives the sum of all the weights (0 where no
     /// sample reaches).
     #[inline(always)]
-    fn each(&self, mut add: impl FnMut(usize, &[usize], &[(usize, f32)])) -> f32 {
+    fn each(&self, mut add: impl FnMut(usize, &[(u32, f32)])) -> f32 {
         let mut total = 0.0;
         self.pixels(|base, range| {
             let (first, end) = self.spread.ranges[range];
-            add(base, self.within, &self.spread.weights[first..end]);
+            add(base, &self.placed[first..end]);
             total += self.spread.sums[range];
         });
         total
