@@ -114,6 +114,13 @@ impl ShadedGrid {
                         }
                         let sh = shading.get_or_insert_with(|| Shading::new(self, &k));
                         let colours = sh.colours(&hits);
+                        if sh.opaque && plain && !self.matte {
+                            let valid = FIRST_LANES.simd_lt(f32x4::splat((end - lane0) as f32));
+                            samples.cover(lane0, hits.hit & valid, hits.z, colours);
+                            lane0 += LANES;
+                            continue;
+                        }
+                        let colours = colours.map(|c| c.to_array());
                         let (zs, l0s, l1s) =
                             (hits.z.to_array(), hits.l0.to_array(), hits.l1.to_array());
                         while bits != 0 {
@@ -123,10 +130,6 @@ impl ShadedGrid {
                             let t = (hits.second >> q) as usize & 1;
                             let (z, l0, l1) = (zs[q], l0s[q], l1s[q]);
                             let color = [colours[0][q], colours[1][q], colours[2][q]];
-                            if sh.opaque && plain && !self.matte {
-                                samples.cover(cell, z, color);
-                                continue;
-                            }
                             let weights = Quad::weights(t, l0, l1);
                             let f = Fragment {
                                 z,
@@ -190,7 +193,7 @@ impl Shading {
 
     /// The colour at each of `LANES` points `hits` found, per channel.
     #[inline(always)]
-    fn colours(&self, hits: &Hits) -> [[f32; 4]; 3] {
+    fn colours(&self, hits: &Hits) -> [f32x4; 3] {
         let [[b0, da0, db0], [b1, da1, db1]] = &self.planes;
         let plane = |a: f32, b: f32| hits.first.select(f32x4::splat(a), f32x4::splat(b));
         let channel = |i: usize| {
@@ -199,7 +202,7 @@ impl Shading {
                 plane(da0[i], da1[i]),
                 plane(db0[i], db1[i]),
             );
-            (b + da * hits.l0 + db * hits.l1).to_array()
+            b + da * hits.l0 + db * hits.l1
         };
         [channel(0), channel(1), channel(2)]
     }
@@ -216,6 +219,9 @@ impl Shading {
         }
     }
 }
+
+/// Each lane's place among `LANES`, to tell those past the end of a row of cells.
+const FIRST_LANES: f32x4 = f32x4::from_array([0.0, 1.0, 2.0, 3.0]);
 
 /// Cells a micropolygon's bound must span before its outline is worked out to skip those
 /// outside it: for one about a pixel in size (a few dozen cells) testing every cell of the
@@ -335,10 +341,11 @@ impl Triangle {
     }
 }
 
-/// What `Quad::hits` finds among `LANES` cells: a bit per lane covered nearer than the
-/// cell's nearest opaque surface, a bit per lane in the second triangle (a mask of those
+/// What `Quad::hits` finds among `LANES` cells: the lanes covered nearer than the cell's
+/// nearest opaque surface, as a mask and a bit per lane, a bit per lane in the second triangle (a mask of those
 /// in the first), and per lane the depth and the triangle's first two weights.
 struct Hits {
+    hit: f32x4,
     bits: u32,
     second: u32,
     /// The lanes in the first triangle, as a mask.
@@ -409,6 +416,7 @@ impl Quad {
         let zs = a_in.select(za, zb);
         let hit = (a_in | b_in) & zs.simd_lt(nearest);
         Hits {
+            hit,
             bits: hit.to_bitmask(),
             second: b_in.to_bitmask(),
             first: a_in,

@@ -51,8 +51,16 @@ pub struct Samples {
     ys: Vec<f32>,
     /// Each pixel's pattern, rows of `width` pixels.
     patterns: Vec<usize>,
-    /// The nearest opaque surface at each cell (depth infinity while none).
+    /// The nearest opaque surface at each cell (depth infinity while none), where it
+    /// came through `add` (`kind` 1).
     opaque: Vec<Fragment>,
+    /// The nearest opaque surface's colour, a plane per channel (with `LANES` more cells,
+    /// as `xs`), where `cover` stored it four cells at a time (`kind` 0): a surface
+    /// without variables is only a depth and a colour.
+    rgb: [Vec<f32>; 3],
+    /// Which of the two holds a cell's opaque surface, as a float so `cover` stores it in
+    /// lanes with the rest.
+    kind: Vec<f32>,
     /// Its depth, kept apart for the depth tests and `farthest` (with `LANES` more
     /// cells, as `xs`).
     depth: Vec<f32>,
@@ -202,6 +210,8 @@ impl Samples {
             ys: Vec::new(),
             patterns: Vec::new(),
             opaque: Vec::new(),
+            rgb: [Vec::new(), Vec::new(), Vec::new()],
+            kind: Vec::new(),
             depth: Vec::new(),
             channels,
             opaque_extra: Vec::new(),
@@ -265,6 +275,9 @@ impl Samples {
         }
         self.depth.clear();
         self.depth.resize(count + LANES, f32::INFINITY);
+        for plane in self.rgb.iter_mut().chain([&mut self.kind]) {
+            plane.resize(count + LANES, 0.0);
+        }
         self.opaque_extra.clear();
         self.opaque_extra.resize(count * self.channels, 0.0);
         self.arena.clear();
@@ -423,17 +436,40 @@ impl Samples {
         self.depth[cell]
     }
 
-    /// Records an opaque surface without variables nearer than the cell's nearest.
+    /// Records an opaque surface without variables at the `LANES` cells from `cell` on
+    /// that `hit` marks (nearer than their nearest, as `lanes` gave it): its depths and
+    /// colours. The cells left out keep what they hold.
     #[inline]
-    pub fn cover(&mut self, cell: usize, z: f32, color: [f32; 3]) {
-        self.opaque[cell] = Fragment {
-            z,
-            color,
-            opacity: [1.0; 3],
-            extra: 0,
-            matte: false,
+    pub fn cover(&mut self, cell: usize, hit: f32x4, z: f32x4, colour: [f32x4; 3]) {
+        let lanes = cell..cell + LANES;
+        let store = |plane: &mut [f32], value: f32x4| {
+            let old: [f32; LANES] = plane[lanes.clone()].try_into().expect("LANES cells");
+            let old = f32x4::from_array(old);
+            plane[lanes.clone()].copy_from_slice(&hit.select(value, old).to_array());
+            old
         };
-        self.set_depth(cell, z);
+        let before = store(&mut self.depth, z);
+        let covered = (hit & before.simd_eq(f32x4::splat(f32::INFINITY))).to_bitmask();
+        self.uncovered = self.uncovered.saturating_sub(covered.count_ones() as usize);
+        for (plane, value) in self.rgb.iter_mut().zip(colour) {
+            store(plane, value);
+        }
+        store(&mut self.kind, f32x4::splat(0.0));
+    }
+
+    /// The nearest opaque surface at a cell (where its depth is finite).
+    fn opaque_at(&self, cell: usize) -> Fragment {
+        if self.kind[cell] == 0.0 {
+            Fragment {
+                z: self.depth[cell],
+                color: [self.rgb[0][cell], self.rgb[1][cell], self.rgb[2][cell]],
+                opacity: [1.0; 3],
+                extra: 0,
+                matte: false,
+            }
+        } else {
+            self.opaque[cell]
+        }
     }
 
     /// Records a surface at a cell (one the cell's nearest opaque surface hides is
@@ -446,6 +482,7 @@ impl Samples {
         let c = self.channels;
         if f.opacity.iter().all(|o| *o >= 1.0) {
             self.opaque[cell] = f;
+            self.kind[cell] = 1.0;
             self.set_depth(cell, f.z);
             Some(&mut self.opaque_extra[cell * c..(cell + 1) * c])
         } else {
@@ -470,8 +507,16 @@ impl Samples {
         // Every cell as its opaque surface shows it (the layered ones are done again
         // below), in a loop without a branch but whether anything is there.
         let mut colours = vec![[0.0f32; 4]; count];
-        for ((out, z), opaque) in colours.iter_mut().zip(&self.depth).zip(&self.opaque) {
-            if *z < f32::INFINITY && !opaque.matte {
+        for (cell, (out, z)) in colours.iter_mut().zip(&self.depth).enumerate() {
+            if *z == f32::INFINITY {
+                continue;
+            }
+            if self.kind[cell] == 0.0 {
+                *out = [self.rgb[0][cell], self.rgb[1][cell], self.rgb[2][cell], 1.0];
+                continue;
+            }
+            let opaque = &self.opaque[cell];
+            if !opaque.matte {
                 let o = opaque.opacity;
                 *out = [
                     opaque.color[0],
@@ -491,7 +536,7 @@ impl Samples {
             }
         }
         for &cell in &self.touched {
-            let (z, opaque) = (self.depth[cell], &self.opaque[cell]);
+            let (z, opaque) = (self.depth[cell], self.opaque_at(cell));
             let out = &mut extra[cell * ch..(cell + 1) * ch];
             let frags = &mut self.fragments[cell];
             frags.retain(|f| f.z < z);
@@ -523,7 +568,7 @@ impl Samples {
                 over(f, &arena[at..at + ch])
             });
             if !done && z.is_finite() {
-                over(opaque, &self.opaque_extra[cell * ch..(cell + 1) * ch]);
+                over(&opaque, &self.opaque_extra[cell * ch..(cell + 1) * ch]);
             }
             colours[cell] = [c[0], c[1], c[2], (a[0] + a[1] + a[2]) / 3.0];
         }
