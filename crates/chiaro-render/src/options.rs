@@ -49,7 +49,10 @@ pub struct FrameOptions {
     pub filter: Filter,
     /// `Option "limits" "gridsize"`.
     pub grid_size: usize,
-    /// `Option "limits" "bucketsize"` (square buckets: the first number).
+    /// `Option "limits" "bucketsize"` (square buckets: the first number). 32 by default,
+    /// as Pixie has it (PRMan's is 16): the pictures are the same whatever the size, and
+    /// at 32 fewer grids reach several buckets and a bucket's filter margin is a smaller
+    /// share of its samples (a sixth less time on `spheres_10k`, no more memory).
     pub bucket_size: usize,
     /// `Option "limits" "eyesplits"`: how often a piece crossing the eye plane is split
     /// before it is culled.
@@ -72,7 +75,7 @@ impl Default for FrameOptions {
             pixel_samples: (2, 2),
             filter: Filter::default(),
             grid_size: 256,
-            bucket_size: 16,
+            bucket_size: 32,
             eye_splits: crate::plan::EYE_SPLITS,
             statistics: false,
             exposure: Exposure {
