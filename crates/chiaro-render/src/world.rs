@@ -168,8 +168,10 @@ impl Renderer {
         stats.jobs = jobs.len();
 
         let start = Instant::now();
-        let outcomes: Vec<Mutex<Option<(Report, String)>>> =
-            jobs.iter().map(|_| Mutex::new(None)).collect();
+        // What each shaded job's shaders reported and printed, by job: a place is kept only
+        // for jobs with something to say (most of a crowded frame's are hidden, and most
+        // shaders say nothing).
+        let outcomes: Mutex<Vec<(usize, Report, String)>> = Mutex::new(Vec::new());
         let (grids, micropolygons, shaded) = (
             AtomicUsize::new(0),
             AtomicUsize::new(0),
@@ -192,8 +194,12 @@ impl Renderer {
                 printed: String::new(),
             };
             let grid = hider.render(&prims[job.prim], &job.dice, &mut services, &mut report);
-            *outcomes[j].lock().unwrap_or_else(PoisonError::into_inner) =
-                Some((report, services.printed));
+            if !report.is_empty() || !services.printed.is_empty() {
+                outcomes
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .push((j, report, services.printed));
+            }
             shaded.fetch_add(points(&job.dice), Ordering::Relaxed);
             if let Some(g) = &grid {
                 grids.fetch_add(1, Ordering::Relaxed);
@@ -225,13 +231,13 @@ impl Renderer {
         stats.grids = grids.into_inner();
         stats.micropolygons = micropolygons.into_inner();
         stats.points = shaded.into_inner();
-        for outcome in outcomes {
-            if let Some((report, printed)) =
-                outcome.into_inner().unwrap_or_else(PoisonError::into_inner)
-            {
-                self.report.merge(report);
-                flush(&printed);
-            }
+        let mut outcomes = outcomes
+            .into_inner()
+            .unwrap_or_else(PoisonError::into_inner);
+        outcomes.sort_by_key(|(j, _, _)| *j);
+        for (_, report, printed) in outcomes {
+            self.report.merge(report);
+            flush(&printed);
         }
         Some(pixels)
     }
