@@ -223,15 +223,20 @@ pub fn render(
             // Occlusion culling: a job is shaded and sampled only where what the
             // bucket holds opaque so far does not hide all of its rectangle (its
             // grid's bound once shaded).
-            let mut farthest = f32::INFINITY;
+            // `farthest` is worked out again only when a job needs it after a grid was
+            // sampled: until then the last value still bounds it from above.
+            let (mut farthest, mut stale) = (f32::INFINITY, false);
             for j in &bins[b] {
                 let job = &jobs[*j];
-                if job.near < farthest && job.near < samples.deepest(job.rect) {
+                if stale && job.near < farthest {
+                    (farthest, stale) = (samples.farthest(), false);
+                }
+                if job.near < farthest && !samples.hides(job.rect, job.near) {
                     let grid = shared[*j].grid(|| shade(*j));
                     if let Some(grid) = grid.as_ref() {
-                        if grid.near < farthest && grid.near < samples.deepest(grid.bound) {
+                        if !samples.hides(grid.bound, grid.near) {
                             grid.sample(samples);
-                            farthest = samples.farthest();
+                            stale = true;
                         }
                     }
                 }

@@ -393,9 +393,7 @@ impl Samples {
     /// The greatest depth of the nearest opaque surfaces over the needed cells a raster
     /// rectangle overlaps (infinity where one of them sees none, minus infinity where it
     /// overlaps none): a surface within the rectangle and beyond that depth is hidden.
-    /// Tested against each job's own rectangle, this hides what lies behind part of a
-    /// bucket, where `farthest` waits for all of it to be covered.
-    pub fn deepest(&self, [x0, y0, x1, y1]: [f32; 4]) -> f32 {
+    fn deepest(&self, [x0, y0, x1, y1]: [f32; 4]) -> f32 {
         let (columns, rows) = self.cells(x0, y0, x1, y1);
         if columns.is_empty() || rows.is_empty() {
             return f32::NEG_INFINITY;
@@ -419,6 +417,34 @@ impl Samples {
             }
         }
         most.iter().fold(0.0f32, |a, m| a.max(*m))
+    }
+
+    /// Whether the nearest opaque surfaces hide everything at depth `near` and beyond
+    /// over the needed cells a raster rectangle overlaps (also where it overlaps none):
+    /// no cell there is farther than `near` or uncovered. Tested with each job's own
+    /// rectangle, this hides what lies behind part of a bucket, where `farthest` waits
+    /// for all of it to be covered; the scan ends at the first cell farther, so a surface
+    /// that can be seen is found so at once.
+    pub fn hides(&self, [x0, y0, x1, y1]: [f32; 4], near: f32) -> bool {
+        let (columns, rows) = self.cells(x0, y0, x1, y1);
+        if columns.is_empty() || rows.is_empty() {
+            return true;
+        }
+        let row = self.row();
+        for r in rows {
+            let line = &self.depth[r * row + columns.start..r * row + columns.end];
+            let mut chunks = line.chunks_exact(8);
+            let mut farther = false;
+            for chunk in &mut chunks {
+                // Compares and ors, which the compiler makes vector instructions.
+                farther |= chunk.iter().fold(false, |f, z| f | (*z > near));
+            }
+            farther |= chunks.remainder().iter().any(|z| *z > near);
+            if farther {
+                return false;
+            }
+        }
+        true
     }
 
     /// Sets a cell's nearest opaque depth, counting the cells still uncovered.
