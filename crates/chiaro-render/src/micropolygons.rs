@@ -177,7 +177,16 @@ struct Shading {
 impl Shading {
     fn new(grid: &ShadedGrid, k: &[usize; 4]) -> Shading {
         let n = grid.nu * grid.nv;
-        let at = |v: &[f32]| k.map(|x| [v[x], v[n + x], v[2 * n + x]]);
+        let corner = |v: &[f32], x: usize| [v[x], v[n + x], v[2 * n + x]];
+        // Built out rather than by `map`, which stayed a call.
+        let at = |v: &[f32]| {
+            [
+                corner(v, k[0]),
+                corner(v, k[1]),
+                corner(v, k[2]),
+                corner(v, k[3]),
+            ]
+        };
         let (colour, opacity) = (at(&grid.ci), at(&grid.oi));
         let colour = if grid.constant {
             [colour[0]; 4]
