@@ -16,6 +16,8 @@ pub struct ShadedGrid {
     pub nv: usize,
     pub raster: Vec<Point3>,
     pub ci: Vec<f32>,
+    /// Empty where every point is opaque (most grids), so a grid waiting for its last
+    /// bucket holds a third less.
     pub oi: Vec<f32>,
     /// Per micropolygon: in front of the near plane and facing the eye where `Sides 1`.
     pub seen: Vec<bool>,
@@ -187,7 +189,12 @@ impl Shading {
                 corner(v, k[3]),
             ]
         };
-        let (colour, opacity) = (at(&grid.ci), at(&grid.oi));
+        let colour = at(&grid.ci);
+        let opacity = if grid.oi.is_empty() {
+            [[1.0; 3]; 4]
+        } else {
+            at(&grid.oi)
+        };
         let colour = if grid.constant {
             [colour[0]; 4]
         } else {

@@ -553,12 +553,13 @@ impl Hider<'_> {
             ];
             row_bounds.push(row);
         }
+        let opaque = oi.iter().all(|o| *o >= 1.0);
         ShadedGrid {
             nu,
             nv,
             raster,
             ci,
-            oi,
+            oi: if opaque { Vec::new() } else { oi },
             seen,
             constant: a.interpolation == Interpolation::Constant,
             matte: a.matte,
