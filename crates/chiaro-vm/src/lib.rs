@@ -32,6 +32,8 @@ mod light;
 mod load;
 mod math;
 pub mod noise;
+#[cfg(target_arch = "x86_64")]
+mod noise_avx2;
 mod ops;
 mod report;
 mod run;

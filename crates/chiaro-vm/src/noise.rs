@@ -19,7 +19,7 @@
 
 /// Odd multipliers that spread a lattice index over the hash input, one per axis (the 32-bit
 /// primes of xxHash).
-const AXIS_PRIME: [u32; 4] = [0x9E37_79B1, 0x85EB_CA77, 0xC2B2_AE3D, 0x27D4_EB2F];
+pub(crate) const AXIS_PRIME: [u32; 4] = [0x9E37_79B1, 0x85EB_CA77, 0xC2B2_AE3D, 0x27D4_EB2F];
 
 // cos and sin of 11.25° and 33.75°, from which the 2D gradients are built.
 const C11: f32 = 0.980_785_3;
@@ -49,7 +49,7 @@ const GRAD2: [[f32; 2]; 16] = [
 
 /// 3D gradients: Perlin's twelve cube-edge directions, padded to sixteen by repeating four of
 /// them as he does, so that four hash bits pick one.
-const GRAD3: [[f32; 3]; 16] = [
+pub(crate) const GRAD3: [[f32; 3]; 16] = [
     [1.0, 1.0, 0.0],
     [-1.0, 1.0, 0.0],
     [1.0, -1.0, 0.0],
@@ -106,7 +106,7 @@ const GRAD4: [[f32; 4]; 32] = [
 
 /// The largest |value| each dimension's raw noise can reach, whatever the hash picks: the
 /// maximum over the cell of Σ corner weight × max over the gradient set of |gradient · offset|.
-const BOUND: [f32; 4] = [0.5, 0.695_353, 1.036_354, 1.536_583];
+pub(crate) const BOUND: [f32; 4] = [0.5, 0.695_353, 1.036_354, 1.536_583];
 
 /// One axis of the lattice cell around a coordinate: the hash contributions of its lower and
 /// upper lattice planes, and the coordinate's offset from the lower plane, in [0, 1].
@@ -166,7 +166,7 @@ fn mix(mut h: u32) -> u32 {
 /// The hash seed of one function in one channel; `kind` tells the functions apart (1 to 4:
 /// gradient noise of that many dimensions, 5 to 8: cell noise), so that none repeats another.
 #[inline]
-fn seed(kind: u32, channel: u32) -> u32 {
+pub(crate) fn seed(kind: u32, channel: u32) -> u32 {
     mix(channel.wrapping_mul(0x9E37_79B9).wrapping_add(kind))
 }
 

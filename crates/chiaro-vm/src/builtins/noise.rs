@@ -4,9 +4,15 @@
 
 use chiaro_bytecode::Reg;
 
+#[cfg(target_arch = "x86_64")]
+use crate::data::Plane;
 use crate::exec::Exec;
 use crate::lanes::fill;
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::Lanes;
 use crate::noise as n;
+#[cfg(target_arch = "x86_64")]
+use crate::noise_avx2 as avx2;
 
 /// Which arguments a call of a noise function passes.
 #[derive(Clone, Copy)]
@@ -80,7 +86,8 @@ fn run(
     ex.put(d, out);
 }
 
-/// `noise(point)` straight over the planes: the form pattern shaders call in their loops.
+/// `noise(point)` straight over the planes: the form pattern shaders call in their loops,
+/// eight points at a time where the processor has AVX2 (`noise_avx2`).
 fn noise_of_point(ex: &mut Exec<'_>, d: Reg, p: Reg) {
     let dl = ex.layout(d);
     let mut out = ex.take(d, &[p]);
@@ -89,12 +96,31 @@ fn noise_of_point(ex: &mut Exec<'_>, d: Reg, p: Reg) {
         let (x, y, z) = (src.plane(0), src.plane(1), src.plane(2));
         let plane = dl.plane(ex.n);
         for ch in 0..dl.comps {
-            fill::<1>(
-                &mut out[ch * plane..(ch + 1) * plane],
-                plane,
-                ex.mask.select(dl.varying),
-                |i| [n::noise3([x.at(i), y.at(i), z.at(i)], ch as u32)],
-            );
+            let out = &mut out[ch * plane..(ch + 1) * plane];
+            let lanes = ex.mask.select(dl.varying);
+            let one = |i: usize| [n::noise3([x.at(i), y.at(i), z.at(i)], ch as u32)];
+            #[cfg(target_arch = "x86_64")]
+            if let (Lanes::All(count), true) = (&lanes, avx2::available()) {
+                let eights = count / avx2::LANES * avx2::LANES;
+                for first in (0..eights).step_by(avx2::LANES) {
+                    let gather = |p: &Plane<'_>| std::array::from_fn(|k| p.at(first + k));
+                    let (px, py, pz) = (gather(&x), gather(&y), gather(&z));
+                    let lanes: &mut [f32; avx2::LANES] = (&mut out[first..first + avx2::LANES])
+                        .try_into()
+                        .expect("eight points");
+                    // SAFETY: `available` said the processor has AVX2.
+                    if !unsafe { avx2::noise3([&px, &py, &pz], ch as u32, lanes) } {
+                        for (k, v) in lanes.iter_mut().enumerate() {
+                            *v = one(first + k)[0];
+                        }
+                    }
+                }
+                for (i, v) in out.iter_mut().enumerate().take(*count).skip(eights) {
+                    *v = one(i)[0];
+                }
+                continue;
+            }
+            fill::<1>(out, plane, lanes, one);
         }
     }
     ex.put(d, out);
