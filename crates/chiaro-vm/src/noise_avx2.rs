@@ -171,7 +171,8 @@ pub fn noise3(p: [&[f32; LANES]; 3], channel: u32, out: &mut [f32; LANES]) -> bo
         )
     };
     let w = fade(az.t);
-    let n = [0, 1, 2, 3].map(|c| lerp(corner(c), corner(c + 4), w));
+    let face = |c: usize| lerp(corner(c), corner(c + 4), w);
+    let n = [face(0), face(1), face(2), face(3)];
     let u = fade(ax.t);
     let v = lerp(lerp(n[0], n[1], u), lerp(n[2], n[3], u), fade(ay.t));
     let v = _mm256_add_ps(

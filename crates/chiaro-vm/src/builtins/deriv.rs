@@ -140,8 +140,15 @@ pub fn calculatenormal(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]
             if !varying {
                 return [0.0; 3];
             }
-            let a: [f32; 3] = std::array::from_fn(|k| g.derivative(values, k, i, true));
-            let b: [f32; 3] = std::array::from_fn(|k| g.derivative(values, k, i, false));
+            // Built out rather than by `from_fn`, which stayed a call per point.
+            let along = |u: bool| {
+                [
+                    g.derivative(values, 0, i, u),
+                    g.derivative(values, 1, i, u),
+                    g.derivative(values, 2, i, u),
+                ]
+            };
+            let (a, b) = (along(true), along(false));
             let n = cross(a, b);
             [n[0] * flip, n[1] * flip, n[2] * flip]
         });
