@@ -242,12 +242,13 @@ pub fn render(
                 }
                 shared[*j].done();
             }
-            let (colours, extra) = samples.resolve();
+            samples.resolve();
+            let (colours, extra) = samples.resolved();
             let rect = [bx, by, bw, bh];
             let block = Block {
-                rgba: spread.apply_rgba(samples, &colours, rect),
+                rgba: spread.apply_rgba(samples, colours, rect),
                 extra: if ch > 0 {
-                    spread.apply(samples, &extra, ch, rect)
+                    spread.apply(samples, extra, ch, rect)
                 } else {
                     Vec::new()
                 },

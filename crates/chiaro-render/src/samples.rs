@@ -88,6 +88,9 @@ pub struct Samples {
     /// micropolygon and every band of it, so they only compare and multiply.
     span: CellSpan,
     row_y: Vec<f32>,
+    /// What `resolve` made of the cells.
+    colours: Vec<[f32; 4]>,
+    extra: Vec<f32>,
 }
 
 /// Raster coordinates to cell coordinates: `cell = (raster - origin) · per`, and the
@@ -229,6 +232,8 @@ impl Samples {
                 hi: [-1.0; 2],
             },
             row_y: Vec::new(),
+            colours: Vec::new(),
+            extra: Vec::new(),
         };
         samples.reset(rect, [f32::MIN, f32::MIN, f32::MAX, f32::MAX]);
         samples
@@ -524,17 +529,25 @@ impl Samples {
         }
     }
 
-    /// The colour and alpha of every cell, and its variables: its fragments sorted near
-    /// to far and composited over each other until opaque (variables weighted by the mean
-    /// opacity).
-    pub fn resolve(&mut self) -> (Vec<[f32; 4]>, Vec<f32>) {
+    /// The colour and alpha of every cell, and its variables (`resolved` gives them):
+    /// its fragments sorted near to far and composited over each other until opaque
+    /// (variables weighted by the mean opacity). The buffers are kept for the next bucket
+    /// rather than made for each.
+    pub fn resolve(&mut self) {
         let ch = self.channels;
         let count = self.count;
+        let (mut colours, mut extra) = (
+            std::mem::take(&mut self.colours),
+            std::mem::take(&mut self.extra),
+        );
+        colours.resize(count, [0.0; 4]);
+        extra.clear();
+        extra.resize(count * ch, 0.0);
         // Every cell as its opaque surface shows it (the layered ones are done again
         // below), in a loop without a branch but whether anything is there.
-        let mut colours = vec![[0.0f32; 4]; count];
         for (cell, (out, z)) in colours.iter_mut().zip(&self.depth).enumerate() {
             if *z == f32::INFINITY {
+                *out = [0.0; 4];
                 continue;
             }
             if self.kind[cell] == 0.0 {
@@ -542,17 +555,18 @@ impl Samples {
                 continue;
             }
             let opaque = &self.opaque[cell];
-            if !opaque.matte {
-                let o = opaque.opacity;
-                *out = [
+            let o = opaque.opacity;
+            *out = if opaque.matte {
+                [0.0; 4]
+            } else {
+                [
                     opaque.color[0],
                     opaque.color[1],
                     opaque.color[2],
                     (o[0] + o[1] + o[2]) / 3.0,
-                ];
-            }
+                ]
+            };
         }
-        let mut extra = vec![0.0f32; count * ch];
         if ch > 0 {
             for (cell, z) in self.depth[..count].iter().enumerate() {
                 if *z < f32::INFINITY && !self.layered[cell] {
@@ -598,7 +612,12 @@ impl Samples {
             }
             colours[cell] = [c[0], c[1], c[2], (a[0] + a[1] + a[2]) / 3.0];
         }
-        (colours, extra)
+        (self.colours, self.extra) = (colours, extra);
+    }
+
+    /// What `resolve` made: every cell's colour and alpha, and its variables.
+    pub fn resolved(&self) -> (&[[f32; 4]], &[f32]) {
+        (&self.colours, &self.extra)
     }
 }
 
@@ -661,7 +680,8 @@ mod tests {
             },
         );
         // Black half-covering in front, white half behind, then an opaque grey.
-        let p = s.resolve().0[0];
+        s.resolve();
+        let p = s.resolved().0[0];
         assert!(
             (p[0] - (0.0 + 0.5 * 0.5 + 0.25 * 0.2)).abs() < 1e-6,
             "{p:?}"
