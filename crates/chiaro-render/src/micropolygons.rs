@@ -139,7 +139,7 @@ impl ShadedGrid {
                                 opacity: if sh.opaque {
                                     [1.0; 3]
                                 } else {
-                                    sh.blend(&sh.opacity, weights, self.constant)
+                                    sh.opacity_at(weights, self.constant)
                                 },
                                 extra: 0,
                                 matte: self.matte,
@@ -223,9 +223,10 @@ impl Shading {
         [channel(0), channel(1), channel(2)]
     }
 
-    /// Corner values blended by the weights of a point (the first corner's where the
+    /// The opacity at a point of the given corner weights (the first corner's where the
     /// shading is constant).
-    fn blend(&self, c: &[[f32; 3]; 4], w: [f32; 4], constant: bool) -> [f32; 3] {
+    fn opacity_at(&self, w: [f32; 4], constant: bool) -> [f32; 3] {
+        let c = &self.opacity;
         if constant {
             c[0]
         } else {
