@@ -2,9 +2,9 @@
 //! the jobs whose raster rectangle reaches it (with the margin its pixel filter reaches),
 //! nearest first. A job is shaded the first time a bucket finds it could be seen there: in
 //! front of the farthest opaque surface the bucket's samples hold so far within the job's
-//! raster rectangle; hidden ones are never shaded (occlusion culling). A shaded grid is shared by the buckets it reaches and
-//! dropped when the last of them is done, so memory holds the grids around the buckets in
-//! progress, not the frame's.
+//! raster rectangle; hidden ones are never shaded (occlusion culling). A shaded grid is
+//! shared by the buckets it reaches and dropped when the last of them is done, so memory
+//! holds the grids around the buckets in progress, not the frame's.
 //!
 //! Buckets run in parallel (`rayon`, the standard data-parallel crate) and are put
 //! together in order. Whether a job is shaded, and what each bucket samples, depends only
@@ -220,11 +220,11 @@ pub fn render(
                 (by + bh) as f32 - 0.5 + hy,
             ];
             samples.reset([sx0, sy0, sw, sh], needed);
-            // Occlusion culling: a job is shaded and sampled only where what the
-            // bucket holds opaque so far does not hide all of its rectangle (its
-            // grid's bound once shaded).
-            // `farthest` is worked out again only when a job needs it after a grid was
-            // sampled: until then the last value still bounds it from above.
+            // Occlusion culling: a job is shaded and sampled only where what the bucket
+            // holds opaque so far does not hide all of its rectangle (its grid's bound
+            // once shaded). The bucket's `farthest` depth, a quicker first test, is worked
+            // out again only when a job needs it after a grid was sampled: until then the
+            // last value still bounds it from above.
             let (mut farthest, mut stale) = (f32::INFINITY, false);
             for j in &bins[b] {
                 let job = &jobs[*j];
