@@ -366,16 +366,19 @@ mod tests {
         }
     }
 
+    /// The RI spec's five standard bases.
+    const EVERY_BASIS: [Basis; 5] = [
+        Basis::BEZIER,
+        Basis::BSPLINE,
+        Basis::CATMULL_ROM,
+        Basis::HERMITE,
+        Basis::POWER,
+    ];
+
     #[test]
     fn derivatives_of_every_basis_match_differences() {
         let h = 1e-3;
-        for b in [
-            Basis::BEZIER,
-            Basis::BSPLINE,
-            Basis::CATMULL_ROM,
-            Basis::HERMITE,
-            Basis::POWER,
-        ] {
+        for b in EVERY_BASIS {
             let s = Bicubic {
                 points: bumpy(),
                 ubasis: b.matrix,
@@ -397,13 +400,7 @@ mod tests {
         // One control point far out, as a scene pulled out of shape can have.
         let mut pts = bumpy();
         pts[6] = Point3::new(166667.0, 1.0, -0.8);
-        for b in [
-            Basis::BEZIER,
-            Basis::BSPLINE,
-            Basis::CATMULL_ROM,
-            Basis::HERMITE,
-            Basis::POWER,
-        ] {
+        for b in EVERY_BASIS {
             let s = Bicubic {
                 points: pts,
                 ubasis: b.matrix,

@@ -246,21 +246,18 @@ impl<'a> Planner<'a> {
             self.camera
                 .to_raster(m.transform_point(surface.combine(fu, fv).p))
         };
-        let length = |points: &mut dyn Iterator<Item = Point3>| {
-            let mut total: f32 = 0.0;
-            let mut last: Option<Point3> = None;
-            for p in points {
-                if let Some(q) = last {
-                    total += ((p.x - q.x).powi(2) + (p.y - q.y).powi(2)).sqrt();
-                }
-                last = Some(p);
-            }
-            total
+        // The longest of the three lines, each the sum of its steps across the screen.
+        let length = |points: Vec<Point3>| {
+            points.windows(2).fold(0.0f32, |total, w| {
+                total + ((w[1].x - w[0].x).powi(2) + (w[1].y - w[0].y).powi(2)).sqrt()
+            })
         };
-        let longest = |total: &dyn Fn(usize) -> f32| (0..3).map(total).fold(0.0f32, f32::max);
+        let longest = |line: &dyn Fn(usize) -> Vec<Point3>| {
+            (0..3).map(|l| length(line(l))).fold(0.0f32, f32::max)
+        };
         (
-            longest(&|l| length(&mut step_u.iter().map(|fu| raster(fu, &line_v[l])))),
-            longest(&|l| length(&mut step_v.iter().map(|fv| raster(&line_u[l], fv)))),
+            longest(&|l| step_u.iter().map(|fu| raster(fu, &line_v[l])).collect()),
+            longest(&|l| step_v.iter().map(|fv| raster(&line_u[l], fv)).collect()),
         )
     }
 
