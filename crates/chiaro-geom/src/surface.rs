@@ -269,7 +269,35 @@ impl Surface {
             }
         }
     }
+
+    /// Whether the surface closes on itself across `u` and across `v`: its edges `u = 0`
+    /// and `u = 1` (or `v = 0` and `v = 1`) are one line in space, as a full sphere's
+    /// seam or a full torus's are. Grids diced at different rates on either side of such
+    /// a seam meet there as they meet across a split, and must be stitched there too. It
+    /// is found from the points themselves, so a patch whose control points close it
+    /// counts as well as a quadric swept through 360 degrees.
+    pub fn closed(&self) -> [bool; 2] {
+        let at = |k: usize| k as f32 / (SEAM_POINTS - 1) as f32;
+        let size = (0..SEAM_POINTS)
+            .flat_map(|j| (0..SEAM_POINTS).map(move |i| (at(i), at(j))))
+            .map(|(u, v)| self.eval(u, v).p)
+            .fold(0.0f32, |m, p| {
+                m.max(p.x.abs()).max(p.y.abs()).max(p.z.abs())
+            });
+        let same = |a: Point3, b: Point3| (a - b).length() <= SEAM_TOLERANCE * size.max(1e-30);
+        [
+            (0..SEAM_POINTS).all(|j| same(self.eval(0.0, at(j)).p, self.eval(1.0, at(j)).p)),
+            (0..SEAM_POINTS).all(|i| same(self.eval(at(i), 0.0).p, self.eval(at(i), 1.0).p)),
+        ]
+    }
 }
+
+/// Points along each edge compared to find a seam.
+const SEAM_POINTS: usize = 5;
+
+/// How near two edges' points must be, relative to the surface's size, to be one seam:
+/// the rounding of a sine at 360 degrees is well within it.
+const SEAM_TOLERANCE: f32 = 1e-5;
 
 fn lerp(p: Point3, q: Point3, t: f32) -> Point3 {
     Point3::new(
@@ -378,5 +406,38 @@ mod tests {
             thetamax: 360.0,
         };
         assert!((d.eval(0.25, 1.0).p - Point3::new(0.0, 0.0, 0.5)).length() < 1e-5);
+    }
+
+    #[test]
+    fn seams_are_found_where_the_edges_meet_in_space() {
+        let sphere = |thetamax| Surface::Sphere {
+            radius: 2.0,
+            zmin: -2.0,
+            zmax: 2.0,
+            thetamax,
+        };
+        assert_eq!(sphere(360.0).closed(), [true, false]);
+        assert_eq!(sphere(-360.0).closed(), [true, false]);
+        assert_eq!(sphere(300.0).closed(), [false, false]);
+        let torus = |phimax| Surface::Torus {
+            major: 3.0,
+            minor: 1.0,
+            phimin: 0.0,
+            phimax,
+            thetamax: 360.0,
+        };
+        assert_eq!(torus(360.0).closed(), [true, true]);
+        assert_eq!(torus(180.0).closed(), [true, false]);
+        // A bilinear patch whose far edge is its near one: a flattened tube.
+        let a = Point3::new(0.0, 0.0, 0.0);
+        let b = Point3::new(1.0, 0.0, 0.0);
+        let tube = Surface::Bilinear {
+            corners: [a, b, a, b],
+        };
+        assert_eq!(tube.closed(), [false, true]);
+        let flat = Surface::Bilinear {
+            corners: [a, b, Point3::new(0.0, 1.0, 0.0), Point3::new(1.0, 1.0, 0.0)],
+        };
+        assert_eq!(flat.closed(), [false, false]);
     }
 }

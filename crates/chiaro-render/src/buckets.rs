@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use crate::aov::Channel;
 use crate::filter::Filter;
-use crate::plan::Job;
+use crate::jobs::Jobs;
 use crate::reyes::ShadedGrid;
 use crate::samples::{Jitter, Samples};
 
@@ -112,7 +112,7 @@ impl Shared {
 /// and shades job number `j` when a bucket first needs it (at most once per job).
 /// `progress` hears of each bucket done: how many are, of how many.
 pub fn render(
-    jobs: &[Job],
+    jobs: &Jobs,
     frame: &Frame,
     shade: &(dyn Fn(usize) -> Option<ShadedGrid> + Sync),
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,

@@ -16,6 +16,7 @@ mod draw;
 pub mod film;
 pub mod filter;
 mod graphics;
+pub mod jobs;
 pub mod library;
 pub mod micropolygons;
 mod objects;

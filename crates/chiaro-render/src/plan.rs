@@ -42,13 +42,36 @@ const SMALLEST: f32 = 1.0 / (1 << 20) as f32;
 /// enough to catch a floor or a wall running past the camera.
 const SPRAWL: f32 = 8.0;
 
-/// Points along each parameter direction used to measure a piece on screen.
-const MEASURE: usize = 6;
+/// Points along each parameter direction used to measure a piece on screen (odd, so the
+/// middle lines are among them).
+const MEASURE: usize = 7;
+
+/// Points enough for a small piece (a quarter of its surface's parameters or less across
+/// either way), whose lines bend little: measured for itself, each of a primitive's pieces
+/// is measured once per split, and the planning of ten thousand spheres was mostly this.
+const MEASURE_SMALL: usize = 3;
+
+/// The largest share of its surface's parameters a piece measured with `MEASURE_SMALL`
+/// points may span.
+const SMALL: f32 = 0.25;
 
 /// A piece waiting in the planner: how many eye-plane splits made it (culled past the
-/// limit), and its share of the primitive's lattice once known (micropolygons across `u`
-/// and `v`).
-type Pending = (Piece, u32, Option<(usize, usize)>);
+/// limit), and how its rate is found.
+type Pending = (Piece, u32, Rate);
+
+/// How a waiting piece's rate (micropolygons across `u` and `v`) is found.
+#[derive(Clone, Copy, Debug)]
+enum Rate {
+    /// Measured on screen for itself.
+    Measure,
+    /// Its share of the primitive's lattice.
+    Share(usize, usize),
+    /// Its share of the rate its nearest measured ancestor had: split on by it while that
+    /// is more than four grids hold, then measured for itself. Only the pieces near the
+    /// size of a grid are measured, not every split on the way to them; measured, such a
+    /// piece may be found to fit a grid where its guess did not.
+    Guess(usize, usize),
+}
 
 /// The primitives with pieces culled at the eye-split limit, by their place in the frame's
 /// list, each with how many pieces, in the order they were planned.
@@ -219,67 +242,34 @@ impl<'a> Planner<'a> {
         }
     }
 
-    /// The piece's length on screen along `u` and `v`, in pixels, measured along its
-    /// edges and through its middle (with two points on each line of a bilinear patch,
-    /// whose lines are straight).
-    fn extent(&self, piece: &Piece, m: &Matrix4) -> (f32, f32) {
-        let steps = match *piece.surface {
-            Surface::Bilinear { .. } => 2,
-            _ => MEASURE,
-        };
-        let surface = &*piece.surface;
-        // The factors of the points on the lines (`Surface::along_u`): each line's own
-        // parameter at every step, the others' at its three lines.
-        let at = |k: usize| k as f32 / (steps - 1) as f32;
-        let u = |s: f32| piece.u[0] + s * (piece.u[1] - piece.u[0]);
-        let v = |t: f32| piece.v[0] + t * (piece.v[1] - piece.v[0]);
-        let lines = [0.0, 0.5, 1.0];
-        let (step_u, line_u): (Vec<Factors>, Vec<Factors>) = (
-            (0..steps).map(|k| surface.along_u(u(at(k)))).collect(),
-            lines.iter().map(|s| surface.along_u(u(*s))).collect(),
-        );
-        let (step_v, line_v): (Vec<Factors>, Vec<Factors>) = (
-            (0..steps).map(|k| surface.along_v(v(at(k)))).collect(),
-            lines.iter().map(|t| surface.along_v(v(*t))).collect(),
-        );
-        let raster = |fu: &Factors, fv: &Factors| {
-            self.camera
-                .to_raster(m.transform_point(surface.combine(fu, fv).p))
-        };
-        // The longest of the three lines, each the sum of its steps across the screen.
-        let length = |points: Vec<Point3>| {
-            points.windows(2).fold(0.0f32, |total, w| {
-                total + ((w[1].x - w[0].x).powi(2) + (w[1].y - w[0].y).powi(2)).sqrt()
-            })
-        };
-        let longest = |line: &dyn Fn(usize) -> Vec<Point3>| {
-            (0..3).map(|l| length(line(l))).fold(0.0f32, f32::max)
-        };
-        (
-            longest(&|l| step_u.iter().map(|fu| raster(fu, &line_v[l])).collect()),
-            longest(&|l| step_v.iter().map(|fv| raster(&line_u[l], fv)).collect()),
-        )
-    }
-
     /// Plans a piece of primitive number `index` (the whole of it, or a face of a mesh).
     /// Pieces that dice to one micropolygon join the batch, which becomes a job when full
     /// or when a piece of another primitive or other variables comes.
     pub fn plan(&mut self, index: usize, prim: &Primitive<'_>, whole: Piece) {
         let m = prim.object_to_camera;
         let side = prim.attributes.shading_rate.max(1e-4).sqrt();
-        // Each piece with, once known, its share of the primitive's lattice: a power of two
-        // of micropolygons each way, measured on the first piece that is wholly in view.
-        // Pieces split from it halve their share, so neighbours put their points on each
-        // other's edges and no crack opens between grids.
+        // Each piece is measured for itself, so a grid's micropolygons are about
+        // `ShadingRate` on screen wherever it is (the part of a sphere facing the eye and
+        // its limb, a floor near and far), at a power of two of micropolygons each way.
+        // Where two grids meet at different rates, the finer is stitched to the coarser
+        // (`stitch`), across splits and across a closed surface's seam. A flat piece that
+        // nothing displaces needs no stitching: its lines of constant `u` or `v` are
+        // straight, so the points one grid puts on an edge lie on its neighbour's edge.
         //
-        // A flat piece that nothing displaces is the exception: its lines of constant `u`
-        // or `v` are straight, so the points one grid puts on an edge lie on its
-        // neighbour's edge whatever either's rate, and each piece is measured for itself.
-        // A floor running from under the camera to the horizon is then diced finely only
-        // where it is near, not everywhere at its nearest part's rate.
-        let straight =
-            matches!(*whole.surface, Surface::Bilinear { .. }) && prim.displacement.is_none();
-        let mut pending: Vec<Pending> = vec![(whole, 0, None)];
+        // A piece that displacement moves is the exception: measured for itself, a piece
+        // seen edge-on at a limb would be diced as coarsely along the eye as its size on
+        // screen says, and its displaced bumps would stand as facets on the silhouette,
+        // their normals (`calculatenormal`) taken across too few points. It keeps a
+        // lattice instead, measured on the first piece wholly in view along its longest
+        // lines; pieces split from it halve their share, so neighbours put their points on
+        // each other's edges.
+        let moved = prim.displacement.is_some() && prim.attributes.displaces();
+        let straight = matches!(*whole.surface, Surface::Bilinear { .. }) && !moved;
+        let closed = whole.surface.closed();
+        let to_raster = (m * self.camera.raster_from_camera)
+            .m
+            .map(|row| row.map(|x| x as f32));
+        let mut pending: Vec<Pending> = vec![(whole, 0, Rate::Measure)];
         let first_job = self.jobs.len();
         // `Attribute "displacementbound"`: how far displacement may move points, grown into
         // camera space by the transformation's largest stretch.
@@ -288,7 +278,7 @@ impl<'a> Planner<'a> {
         } else {
             0.0
         };
-        while let Some((piece, splits, lattice)) = pending.pop() {
+        while let Some((piece, splits, rate)) = pending.pop() {
             let mut b = self.camera_bound(&piece, &m);
             if grow > 0.0 {
                 let g = Vector3::new(grow, grow, grow);
@@ -301,7 +291,7 @@ impl<'a> Planner<'a> {
                 Screen::Hidden => continue,
                 Screen::Eye if splits < self.eye_splits => {
                     let along_u = (piece.u[1] - piece.u[0]) >= (piece.v[1] - piece.v[0]);
-                    pending.extend(piece.split(along_u).map(|p| (p, splits + 1, None)));
+                    pending.extend(piece.split(along_u).map(|p| (p, splits + 1, Rate::Measure)));
                     continue;
                 }
                 Screen::Eye => {
@@ -327,9 +317,10 @@ impl<'a> Planner<'a> {
                 .max(b.max.y - b.min.y)
                 .max(b.max.z - b.min.z)
                 - 2.0 * grow;
-            if lattice.is_none() && sprawling && width >= SMALLEST && own > 2.0 * grow {
-                let (lu, lv) = self.extent(&piece, &m);
-                pending.extend(piece.split(lu >= lv).map(|p| (p, splits, None)));
+            let shared = matches!(rate, Rate::Share(..));
+            if !shared && sprawling && width >= SMALLEST && own > 2.0 * grow {
+                let (lu, lv) = extent(&piece, &to_raster);
+                pending.extend(piece.split(lu >= lv).map(|p| (p, splits, Rate::Measure)));
                 continue;
             }
             // A piece still spreading that far is mostly off screen, and a rate taken from
@@ -340,18 +331,24 @@ impl<'a> Planner<'a> {
             } else {
                 1 << 16
             };
-            let measured = lattice.is_none().then(|| self.extent(&piece, &m));
-            let (su, sv) = lattice.unwrap_or_else(|| {
-                let (lu, lv) = measured.unwrap_or_default();
-                // The power of two nearest the measured rate (within √2 of it), not the
-                // one above: rounding up would dice up to four times the points.
-                let segments = |l: f32| {
-                    let rate = (l / side).max(1.0);
-                    (2f32.powf(rate.log2().round()) as usize).clamp(1, most.min(1 << 16))
-                };
-                (segments(lu), segments(lv))
-            });
-            if (su + 1) * (sv + 1) > self.grid_size && (su > 1 || sv > 1) {
+            let too_big = |(su, sv): (usize, usize)| {
+                (su + 1) * (sv + 1) > self.grid_size && (su > 1 || sv > 1)
+            };
+            // The power of two nearest a measured rate (within √2 of it), not the one
+            // above: rounding up would dice up to four times the points.
+            let segments = |l: f32| {
+                let rate = (l / side).max(1.0);
+                (2f32.powf(rate.log2().round()) as usize).clamp(1, most.min(1 << 16))
+            };
+            let ((su, sv), measured) = match rate {
+                Rate::Share(su, sv) => ((su, sv), None),
+                Rate::Guess(su, sv) if too_big((su / 2, sv / 2)) => ((su, sv), None),
+                Rate::Measure | Rate::Guess(..) => {
+                    let (lu, lv) = extent(&piece, &to_raster);
+                    ((segments(lu), segments(lv)), Some((lu, lv)))
+                }
+            };
+            if too_big((su, sv)) {
                 // A measured piece splits across its longer side on screen (its rates may
                 // both be at their limit); a share of a lattice across its larger share.
                 let along_u = match measured {
@@ -359,15 +356,22 @@ impl<'a> Planner<'a> {
                     None => su >= sv,
                 };
                 let half = if along_u { (su / 2, sv) } else { (su, sv / 2) };
-                // A flat piece is measured again, but one split ever smaller without its
-                // rate falling (a point far beyond the screen) takes shares from here on,
-                // so splitting ends.
-                let share = (!straight || width < SMALLEST).then_some(half);
-                pending.extend(piece.split(along_u).map(|p| (p, splits, share)));
+                // A piece measured for itself is measured again once it fits, but one
+                // split ever smaller without its rate falling (a point far beyond the
+                // screen) takes shares from here on, so splitting ends.
+                let next = if moved || width < SMALLEST {
+                    Rate::Share(half.0, half.1)
+                } else {
+                    Rate::Guess(half.0, half.1)
+                };
+                pending.extend(piece.split(along_u).map(|p| (p, splits, next)));
                 continue;
             }
             let near = b.min.z.max(self.camera.near);
-            if su == 1 && sv == 1 {
+            // A batch is not stitched: only a whole primitive (a mesh's small face) or a
+            // piece with straight edges joins one.
+            let whole = piece.u == [0.0, 1.0] && piece.v == [0.0, 1.0];
+            if su == 1 && sv == 1 && (straight || whole) {
                 self.batch_up(index, piece, rect, near);
             } else {
                 self.jobs.push(Job {
@@ -379,13 +383,14 @@ impl<'a> Planner<'a> {
             }
         }
         if !straight {
-            self.stitch(index, first_job);
+            self.stitch(index, first_job, closed);
         }
     }
 
     /// Stitches the grids of primitive `index` planned from job `first` on, where
-    /// pieces measured for themselves meet at different rates.
-    fn stitch(&mut self, index: usize, first: usize) {
+    /// pieces measured for themselves meet at different rates, across splits and across
+    /// the seams where the surface is `closed`.
+    fn stitch(&mut self, index: usize, first: usize, closed: [bool; 2]) {
         let mine: Vec<usize> = (first..self.jobs.len())
             .filter(|k| self.jobs[*k].prim == index && matches!(self.jobs[*k].dice, Dice::Grid(..)))
             .collect();
@@ -399,7 +404,7 @@ impl<'a> Planner<'a> {
                 Dice::Batch(_) => None,
             })
             .collect();
-        let snaps = stitch::snaps(&grids);
+        let snaps = stitch::snaps(&grids, closed);
         for (k, found) in mine.into_iter().zip(snaps) {
             if let Dice::Grid(_, _, snaps) = &mut self.jobs[k].dice {
                 *snaps = found;
@@ -429,4 +434,47 @@ impl<'a> Planner<'a> {
             near,
         }));
     }
+}
+
+/// The piece's length on screen along `u` and `v`, in pixels: the longest of its two
+/// edges and its middle line each way, measured through a lattice of points on it
+/// (three each way on a bilinear patch, whose lines are straight, or a small piece).
+/// `r` takes object to raster space in single precision, all a rate rounded to a power of
+/// two needs.
+fn extent(piece: &Piece, r: &[[f32; 4]; 4]) -> (f32, f32) {
+    let small = (piece.u[1] - piece.u[0]).max(piece.v[1] - piece.v[0]) <= SMALL;
+    let n = match *piece.surface {
+        Surface::Bilinear { .. } => MEASURE_SMALL,
+        _ if small => MEASURE_SMALL,
+        _ => MEASURE,
+    };
+    let surface = &*piece.surface;
+    let at = |k: usize| k as f32 / (n - 1) as f32;
+    // The factors of the lattice's columns and rows (`Surface::along_u`), and its points
+    // in raster space (depth is not needed). Arrays, not vectors: every piece of a
+    // primitive is measured, and allocating them was a tenth of planning ten thousand
+    // spheres.
+    let (mut fu, mut fv) = ([Factors::default(); MEASURE], [Factors::default(); MEASURE]);
+    for k in 0..n {
+        fu[k] = surface.along_u(piece.u[0] + at(k) * (piece.u[1] - piece.u[0]));
+        fv[k] = surface.along_v(piece.v[0] + at(k) * (piece.v[1] - piece.v[0]));
+    }
+    let mut p = [[(0.0f32, 0.0f32); MEASURE]; MEASURE];
+    for j in 0..n {
+        for i in 0..n {
+            let q = surface.combine(&fu[i], &fv[j]).p;
+            let c = |k: usize| q.x * r[0][k] + q.y * r[1][k] + q.z * r[2][k] + r[3][k];
+            let w = c(3);
+            let w = if w != 0.0 { 1.0 / w } else { 1.0 };
+            p[j][i] = (c(0) * w, c(1) * w);
+        }
+    }
+    let step = |a: (f32, f32), b: (f32, f32)| ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+    let lines = [0, n / 2, n - 1];
+    let longest =
+        |length: &dyn Fn(usize) -> f32| lines.map(length).into_iter().fold(0.0f32, f32::max);
+    (
+        longest(&|j| (1..n).map(|i| step(p[j][i - 1], p[j][i])).sum()),
+        longest(&|i| (1..n).map(|j| step(p[j - 1][i], p[j][i])).sum()),
+    )
 }

@@ -1,6 +1,8 @@
 //! Stitching grids of one primitive that were diced at different rates, so no crack opens
-//! where they meet. Pieces measured for themselves (a floor split where it spreads far
-//! beyond the image) can put more points on a common edge than their neighbour: on a
+//! where they meet. Pieces measured for themselves (every piece that displacement does not
+//! move, and a displaced floor split where it spreads far beyond the image) can put more
+//! points on a common edge than their neighbour, and so can the two sides of a closed
+//! surface's seam (a sphere's `u = 0` and `u = 1`): on a
 //! curved or displaced surface the finer grid's extra points leave the coarser grid's
 //! straight micropolygon edges, and samples fall through the gap (a T-junction crack).
 //! The finer grid's points on such a stretch of edge are moved onto the straight lines
@@ -57,11 +59,13 @@ struct Run {
 }
 
 /// The stretches each grid must snap: for every two grids whose sides meet over part of a
-/// line, the one with the finer spacing there snaps that part to the other's.
-pub fn snaps(grids: &[Diced<'_>]) -> Vec<Vec<Snap>> {
+/// line, the one with the finer spacing there snaps that part to the other's. Where the
+/// surface is `closed` across `u` (or `v`), its last line is its first (`Surface::closed`).
+pub fn snaps(grids: &[Diced<'_>], closed: [bool; 2]) -> Vec<Vec<Snap>> {
     let mut out = vec![Vec::new(); grids.len()];
     // Lines of constant u, then of constant v: each side of each grid on its line.
-    for across_u in [true, false] {
+    for (across_u, closed) in [(true, closed[0]), (false, closed[1])] {
+        let line = |at: f32| if closed && at == 1.0 { 0.0f32 } else { at }.to_bits();
         let mut lines: HashMap<u32, (Vec<Run>, Vec<Run>)> = HashMap::new();
         for (k, g) in grids.iter().enumerate() {
             let (u, v) = (g.piece.u, g.piece.v);
@@ -79,8 +83,8 @@ pub fn snaps(grids: &[Diced<'_>]) -> Vec<Vec<Snap>> {
                 spacing,
             };
             // A grid's least side faces the greatest side of the grid before it.
-            lines.entry(at[0].to_bits()).or_default().1.push(run(low));
-            lines.entry(at[1].to_bits()).or_default().0.push(run(high));
+            lines.entry(line(at[0])).or_default().1.push(run(low));
+            lines.entry(line(at[1])).or_default().0.push(run(high));
         }
         for (ends, starts) in lines.values() {
             for a in ends {
@@ -169,22 +173,32 @@ mod tests {
         }
     }
 
+    /// Two grids, each a piece and its micropolygons across `u` and `v`.
+    fn two<'a>(
+        a: &'a Piece,
+        sa: (usize, usize),
+        b: &'a Piece,
+        sb: (usize, usize),
+    ) -> [Diced<'a>; 2] {
+        [
+            Diced {
+                piece: a,
+                segments: sa,
+            },
+            Diced {
+                piece: b,
+                segments: sb,
+            },
+        ]
+    }
+
     #[test]
     fn the_finer_of_two_grids_side_by_side_snaps_its_common_edge() {
         // Left half at 4 × 4, right half at 2 × 2: the left grid's right column (5 points,
         // spacing 1/4) meets the right grid's left column (3 points, spacing 1/2).
         let (a, b) = (piece([0.0, 0.5], [0.0, 1.0]), piece([0.5, 1.0], [0.0, 1.0]));
-        let grids = [
-            Diced {
-                piece: &a,
-                segments: (4, 4),
-            },
-            Diced {
-                piece: &b,
-                segments: (2, 2),
-            },
-        ];
-        let s = snaps(&grids);
+        let grids = two(&a, (4, 4), &b, (2, 2));
+        let s = snaps(&grids, [false, false]);
         assert_eq!(
             s[0],
             [Snap {
@@ -199,6 +213,27 @@ mod tests {
     }
 
     #[test]
+    fn a_closed_surface_is_stitched_across_its_seam() {
+        // Two halves of a tube closed across u: the left half (spacing 1/8 along v) meets
+        // the right one (1/2) at u = 0.5 and again at the seam, u = 0 against u = 1.
+        let (a, b) = (piece([0.0, 0.5], [0.0, 1.0]), piece([0.5, 1.0], [0.0, 1.0]));
+        let grids = two(&a, (2, 8), &b, (2, 2));
+        let seam = |side| Snap {
+            side,
+            first: 0,
+            last: 8,
+            step: 4,
+            phase: 0,
+        };
+        let closed = snaps(&grids, [true, false]);
+        assert_eq!(closed[0].len(), 2);
+        assert!(closed[0].contains(&seam(Side::Right)) && closed[0].contains(&seam(Side::Left)));
+        assert!(closed[1].is_empty());
+        // Open, the left half's left side has no neighbour.
+        assert_eq!(snaps(&grids, [false, false])[0], [seam(Side::Right)]);
+    }
+
+    #[test]
     fn a_neighbour_along_part_of_an_edge_snaps_only_that_part_in_phase_with_it() {
         // The right grid covers v in [0.5, 0.75] with one micropolygon; the left one has
         // spacing 1/8 over [0, 1].
@@ -206,18 +241,9 @@ mod tests {
             piece([0.0, 0.5], [0.0, 1.0]),
             piece([0.5, 1.0], [0.5, 0.75]),
         );
-        let grids = [
-            Diced {
-                piece: &a,
-                segments: (2, 8),
-            },
-            Diced {
-                piece: &b,
-                segments: (1, 1),
-            },
-        ];
+        let grids = two(&a, (2, 8), &b, (1, 1));
         assert_eq!(
-            snaps(&grids)[0],
+            snaps(&grids, [false, false])[0],
             [Snap {
                 side: Side::Right,
                 first: 4,

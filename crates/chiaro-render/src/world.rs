@@ -15,6 +15,7 @@ use rayon::prelude::*;
 
 use crate::aov::{global_comps, layout, mode, width, Channel, Mode};
 use crate::buckets::{Frame, Pixels};
+use crate::jobs::Jobs;
 use crate::options::FrameOptions;
 use crate::plan::{Culled, Dice, Job, Planner, MOST_EYE_SPLITS};
 use crate::reyes::{Hider, Primitive, ShadedGrid};
@@ -24,6 +25,9 @@ use crate::stats::FrameStats;
 /// Faces of one request planned by one task: enough to fill many grids with the faces that
 /// dice to one micropolygon, few enough for both threads to share a mesh.
 const RUN: usize = 4096;
+
+/// The most pieces of several primitives planned by one task.
+const GROUP: usize = 256;
 
 /// The variables the displays ask for, each with the floats per value its type words,
 /// the globals or the first surface shader declaring it say (3 when none does).
@@ -122,29 +126,42 @@ impl Renderer {
             })
             .collect();
         let channels = channels(options, &prims);
-        let work: Vec<(usize, &[Piece])> = pieces
-            .iter()
-            .enumerate()
-            .flat_map(|(i, s)| s.chunks(RUN).map(move |run| (i, run)))
-            .collect();
+        // Primitives of few pieces are planned together, so the runs of jobs stay few.
+        let mut work: Vec<Vec<(usize, &[Piece])>> = Vec::new();
+        let mut count = 0;
+        for (i, s) in pieces.iter().enumerate() {
+            for run in s.chunks(RUN) {
+                match work.last_mut() {
+                    Some(w) if count + run.len() <= GROUP => w.push((i, run)),
+                    _ => {
+                        work.push(vec![(i, run)]);
+                        count = 0;
+                    }
+                }
+                count += run.len();
+            }
+        }
         let planned: Vec<(Vec<Job>, Culled)> = work
             .par_iter()
-            .map(|(i, run)| {
+            .map(|runs| {
                 let margin = (options.filter.xwidth * 0.5, options.filter.ywidth * 0.5);
                 let mut planner =
                     Planner::new(&camera, options.grid_size, margin, options.eye_splits);
-                for piece in run.iter() {
-                    planner.plan(*i, &prims[*i], piece.clone());
+                for (i, run) in runs {
+                    for piece in run.iter() {
+                        planner.plan(*i, &prims[*i], piece.clone());
+                    }
                 }
                 planner.finish()
             })
             .collect();
-        let mut jobs: Vec<Job> = Vec::new();
+        let mut runs = Vec::with_capacity(planned.len());
         let mut culled = Culled::new();
         for (more, dropped) in planned {
-            jobs.extend(more);
+            runs.push(more);
             add_culled(&mut culled, dropped);
         }
+        let jobs = Jobs::new(runs);
         for (prim, pieces) in culled {
             let q = &queued[prim];
             let (pieces, are) = match pieces {
