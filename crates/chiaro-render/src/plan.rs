@@ -64,7 +64,9 @@ type Pending = (Piece, u32, Rate);
 enum Rate {
     /// Measured on screen for itself.
     Measure,
-    /// Its share of the primitive's lattice.
+    /// Its share of the rate of an ancestor split ever smaller without its rate falling
+    /// (a point far beyond the screen): split on by it, never measured again, so
+    /// splitting ends.
     Share(usize, usize),
     /// Its share of the rate its nearest measured ancestor had: split on by it while that
     /// is more than four grids hold, then measured for itself. Only the pieces near the
@@ -256,19 +258,20 @@ impl<'a> Planner<'a> {
         // nothing displaces needs no stitching: its lines of constant `u` or `v` are
         // straight, so the points one grid puts on an edge lie on its neighbour's edge.
         //
-        // A piece that displacement moves is the exception: measured for itself, a piece
-        // seen edge-on at a limb would be diced as coarsely along the eye as its size on
-        // screen says, and its displaced bumps would stand as facets on the silhouette,
-        // their normals (`calculatenormal`) taken across too few points. It keeps a
-        // lattice instead, measured on the first piece wholly in view along its longest
-        // lines; pieces split from it halve their share, so neighbours put their points on
-        // each other's edges.
+        // A piece that displacement moves is measured as if it were turned at least 60
+        // degrees towards the eye (`Measure::upright`): its bumps can face the eye where
+        // the surface under them does not, and a piece seen edge-on at a limb, measured as
+        // the screen shows it, would be diced too coarsely along the eye for them. Its
+        // bumps would stand as facets on the silhouette, their normals
+        // (`calculatenormal`) taken across too few points.
         let moved = prim.displacement.is_some() && prim.attributes.displaces();
         let straight = matches!(*whole.surface, Surface::Bilinear { .. }) && !moved;
         let closed = whole.surface.closed();
-        let to_raster = (m * self.camera.raster_from_camera)
-            .m
-            .map(|row| row.map(|x| x as f32));
+        let single = |m: &Matrix4| m.m.map(|row| row.map(|x| x as f32));
+        let measure = Measure {
+            raster: single(&(m * self.camera.raster_from_camera)),
+            upright: moved.then(|| (single(&m), single(&self.camera.raster_from_camera))),
+        };
         let mut pending: Vec<Pending> = vec![(whole, 0, Rate::Measure)];
         let first_job = self.jobs.len();
         // `Attribute "displacementbound"`: how far displacement may move points, grown into
@@ -300,12 +303,11 @@ impl<'a> Planner<'a> {
                 }
                 Screen::Seen(rect) => rect,
             };
-            // A piece not yet given a lattice that spreads far beyond the image (a floor
-            // from under the camera, a wall beside it) is split before it is measured:
-            // its lattice would take the rate of its nearest part, out of view, and dice
-            // the part in view many times too finely. Its halves off screen are culled;
-            // the others are measured for themselves, and where two of them meet at
-            // different rates the finer is stitched to the coarser (`stitch`).
+            // A piece that spreads far beyond the image (a floor from under the camera, a
+            // wall beside it) is split before it is measured: its rate would be that of
+            // its nearest part, out of view, and dice the part in view many times too
+            // finely. Its halves off screen are culled; the others are measured for
+            // themselves.
             //
             // Splitting shrinks the piece's own bound but not the displacement bound around
             // it, so a piece no larger than that is spread as far as its halves would be
@@ -319,13 +321,13 @@ impl<'a> Planner<'a> {
                 - 2.0 * grow;
             let shared = matches!(rate, Rate::Share(..));
             if !shared && sprawling && width >= SMALLEST && own > 2.0 * grow {
-                let (lu, lv) = extent(&piece, &to_raster);
+                let (lu, lv) = measure.extent(&piece);
                 pending.extend(piece.split(lu >= lv).map(|p| (p, splits, Rate::Measure)));
                 continue;
             }
             // A piece still spreading that far is mostly off screen, and a rate taken from
             // its nearest part would dice millions of grids, most culled one by one: its
-            // lattice is held to what a piece spanning that far on screen would take.
+            // rate is held to what a piece spanning that far on screen would take.
             let most: usize = if sprawling {
                 ((2.0 * SPRAWL * w.max(h) / side) as usize).next_power_of_two()
             } else {
@@ -344,7 +346,7 @@ impl<'a> Planner<'a> {
                 Rate::Share(su, sv) => ((su, sv), None),
                 Rate::Guess(su, sv) if too_big((su / 2, sv / 2)) => ((su, sv), None),
                 Rate::Measure | Rate::Guess(..) => {
-                    let (lu, lv) = extent(&piece, &to_raster);
+                    let (lu, lv) = measure.extent(&piece);
                     ((segments(lu), segments(lv)), Some((lu, lv)))
                 }
             };
@@ -356,10 +358,8 @@ impl<'a> Planner<'a> {
                     None => su >= sv,
                 };
                 let half = if along_u { (su / 2, sv) } else { (su, sv / 2) };
-                // A piece measured for itself is measured again once it fits, but one
-                // split ever smaller without its rate falling (a point far beyond the
-                // screen) takes shares from here on, so splitting ends.
-                let next = if moved || width < SMALLEST {
+                // A piece measured for itself is measured again once it fits (`Rate`).
+                let next = if width < SMALLEST {
                     Rate::Share(half.0, half.1)
                 } else {
                     Rate::Guess(half.0, half.1)
@@ -436,45 +436,91 @@ impl<'a> Planner<'a> {
     }
 }
 
-/// The piece's length on screen along `u` and `v`, in pixels: the longest of its two
-/// edges and its middle line each way, measured through a lattice of points on it
-/// (three each way on a bilinear patch, whose lines are straight, or a small piece).
-/// `r` takes object to raster space in single precision, all a rate rounded to a power of
-/// two needs.
-fn extent(piece: &Piece, r: &[[f32; 4]; 4]) -> (f32, f32) {
-    let small = (piece.u[1] - piece.u[0]).max(piece.v[1] - piece.v[0]) <= SMALL;
-    let n = match *piece.surface {
-        Surface::Bilinear { .. } => MEASURE_SMALL,
-        _ if small => MEASURE_SMALL,
-        _ => MEASURE,
-    };
-    let surface = &*piece.surface;
-    let at = |k: usize| k as f32 / (n - 1) as f32;
-    // The factors of the lattice's columns and rows (`Surface::along_u`), and its points
-    // in raster space (depth is not needed). Arrays, not vectors: every piece of a
-    // primitive is measured, and allocating them was a tenth of planning ten thousand
-    // spheres.
-    let (mut fu, mut fv) = ([Factors::default(); MEASURE], [Factors::default(); MEASURE]);
-    for k in 0..n {
-        fu[k] = surface.along_u(piece.u[0] + at(k) * (piece.u[1] - piece.u[0]));
-        fv[k] = surface.along_v(piece.v[0] + at(k) * (piece.v[1] - piece.v[0]));
-    }
-    let mut p = [[(0.0f32, 0.0f32); MEASURE]; MEASURE];
-    for j in 0..n {
-        for i in 0..n {
-            let q = surface.combine(&fu[i], &fv[j]).p;
-            let c = |k: usize| q.x * r[0][k] + q.y * r[1][k] + q.z * r[2][k] + r[3][k];
-            let w = c(3);
-            let w = if w != 0.0 { 1.0 / w } else { 1.0 };
-            p[j][i] = (c(0) * w, c(1) * w);
+/// The matrices a piece is measured with, in single precision (all a rate rounded to a
+/// power of two needs): object to raster space, and for a piece that displacement moves,
+/// object to camera and camera to raster space.
+struct Measure {
+    raster: Single,
+    upright: Option<(Single, Single)>,
+}
+
+/// A transformation matrix in single precision.
+type Single = [[f32; 4]; 4];
+
+/// The point `q · m` with the homogeneous divide.
+fn transform(m: &Single, q: [f32; 3]) -> [f32; 3] {
+    let c = |k: usize| q[0] * m[0][k] + q[1] * m[1][k] + q[2] * m[2][k] + m[3][k];
+    let w = c(3);
+    let w = if w != 0.0 { 1.0 / w } else { 1.0 };
+    [c(0) * w, c(1) * w, c(2) * w]
+}
+
+/// How much of a step's length, seen square on, counts at least for a piece that
+/// displacement moves: the cosine of 60 degrees.
+const UPRIGHT: f32 = 0.5;
+
+impl Measure {
+    /// The piece's length on screen along `u` and `v`, in pixels: the longest of its two
+    /// edges and its middle line each way, measured through a lattice of points on it
+    /// (three each way on a bilinear patch, whose lines are straight, or a small piece).
+    /// Where the piece is measured `upright`, a step counts at least `UPRIGHT` of the
+    /// length it would have on screen turned square to the eye where it is.
+    fn extent(&self, piece: &Piece) -> (f32, f32) {
+        let small = (piece.u[1] - piece.u[0]).max(piece.v[1] - piece.v[0]) <= SMALL;
+        let n = match *piece.surface {
+            Surface::Bilinear { .. } => MEASURE_SMALL,
+            _ if small => MEASURE_SMALL,
+            _ => MEASURE,
+        };
+        let surface = &*piece.surface;
+        let at = |k: usize| k as f32 / (n - 1) as f32;
+        // The factors of the lattice's columns and rows (`Surface::along_u`), and its
+        // points in raster space (and camera space to measure upright). Arrays, not
+        // vectors: every piece of a primitive is measured, and allocating them was a tenth
+        // of planning ten thousand spheres.
+        let (mut fu, mut fv) = ([Factors::default(); MEASURE], [Factors::default(); MEASURE]);
+        for k in 0..n {
+            fu[k] = surface.along_u(piece.u[0] + at(k) * (piece.u[1] - piece.u[0]));
+            fv[k] = surface.along_v(piece.v[0] + at(k) * (piece.v[1] - piece.v[0]));
         }
+        let mut raster = [[[0.0f32; 3]; MEASURE]; MEASURE];
+        let mut camera = [[[0.0f32; 3]; MEASURE]; MEASURE];
+        for j in 0..n {
+            for i in 0..n {
+                let q = surface.combine(&fu[i], &fv[j]).p;
+                raster[j][i] = transform(&self.raster, [q.x, q.y, q.z]);
+                if let Some((to_camera, _)) = &self.upright {
+                    camera[j][i] = transform(to_camera, [q.x, q.y, q.z]);
+                }
+            }
+        }
+        let across =
+            |a: [f32; 3], b: [f32; 3]| ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        let step = |(j0, i0): (usize, usize), (j1, i1): (usize, usize)| {
+            let flat = across(raster[j0][i0], raster[j1][i1]);
+            let Some((_, to_raster)) = &self.upright else {
+                return flat;
+            };
+            // The step's length in camera space, laid across the view at its middle.
+            let (a, b) = (camera[j0][i0], camera[j1][i1]);
+            let d = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
+            let mid = [
+                (a[0] + b[0]) * 0.5,
+                (a[1] + b[1]) * 0.5,
+                (a[2] + b[2]) * 0.5,
+            ];
+            let square = across(
+                transform(to_raster, mid),
+                transform(to_raster, [mid[0] + d, mid[1], mid[2]]),
+            );
+            flat.max(UPRIGHT * square)
+        };
+        let lines = [0, n / 2, n - 1];
+        let longest =
+            |length: &dyn Fn(usize) -> f32| lines.map(length).into_iter().fold(0.0f32, f32::max);
+        (
+            longest(&|j| (1..n).map(|i| step((j, i - 1), (j, i))).sum()),
+            longest(&|i| (1..n).map(|j| step((j - 1, i), (j, i))).sum()),
+        )
     }
-    let step = |a: (f32, f32), b: (f32, f32)| ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
-    let lines = [0, n / 2, n - 1];
-    let longest =
-        |length: &dyn Fn(usize) -> f32| lines.map(length).into_iter().fold(0.0f32, f32::max);
-    (
-        longest(&|j| (1..n).map(|i| step(p[j][i - 1], p[j][i])).sum()),
-        longest(&|i| (1..n).map(|j| step(p[j - 1][i], p[j][i])).sum()),
-    )
 }

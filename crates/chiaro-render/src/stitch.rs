@@ -1,12 +1,11 @@
 //! Stitching grids of one primitive that were diced at different rates, so no crack opens
-//! where they meet. Pieces measured for themselves (every piece that displacement does not
-//! move, and a displaced floor split where it spreads far beyond the image) can put more
-//! points on a common edge than their neighbour, and so can the two sides of a closed
-//! surface's seam (a sphere's `u = 0` and `u = 1`): on a
-//! curved or displaced surface the finer grid's extra points leave the coarser grid's
-//! straight micropolygon edges, and samples fall through the gap (a T-junction crack).
-//! The finer grid's points on such a stretch of edge are moved onto the straight lines
-//! between its neighbour's points once displaced, so both grids share the edge.
+//! where they meet. Pieces measured for themselves can put more points on a common edge
+//! than their neighbour, across a split or across a closed surface's seam (a sphere's
+//! `u = 0` and `u = 1`): on a curved or displaced surface the finer grid's extra points
+//! leave the coarser grid's straight micropolygon edges, and samples fall through the gap
+//! (a T-junction crack). The finer grid's points on such a stretch of edge are moved onto
+//! the straight lines between its neighbour's points once displaced, so both grids share
+//! the edge.
 //!
 //! Every piece of a primitive is a dyadic part of its parameter square (splits halve) and
 //! every rate is a power of two, so the coarser grid's points are a subset of the finer
