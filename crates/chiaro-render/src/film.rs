@@ -142,7 +142,27 @@ pub fn quantize(v: f32, q: &Quantize, x: usize, y: usize, channel: usize) -> f32
         return v;
     }
     let scaled = q.one as f32 * v + q.dither * dither_noise(x, y, channel);
-    scaled.round().clamp(q.min as f32, q.max as f32)
+    round(scaled).clamp(q.min as f32, q.max as f32)
+}
+
+/// `x.round()` (halves away from zero) in a few instructions: `f32::round` is a call to
+/// the C library on x86-64 without SSE4.1, and it was a fiftieth of a render at
+/// 1920 × 1440, once per channel of every pixel quantized.
+fn round(x: f32) -> f32 {
+    // Beyond 2^23 every float is whole (and NaN stays NaN).
+    if x.is_nan() || x.abs() >= 8_388_608.0 {
+        return x;
+    }
+    // Truncated toward zero (keeping the sign of a zero), the part left is exact.
+    let whole = (x as i32 as f32).copysign(x);
+    let part = x - whole;
+    if part >= 0.5 {
+        whole + 1.0
+    } else if part <= -0.5 {
+        whole - 1.0
+    } else {
+        whole
+    }
 }
 
 #[cfg(test)]
@@ -166,6 +186,36 @@ mod tests {
         assert!(values.iter().all(|v| *v == 76.0 || *v == 77.0));
         let mean = values.iter().sum::<f32>() / 1000.0;
         assert!((mean - 76.5).abs() < 0.1, "{mean}");
+    }
+
+    #[test]
+    fn round_gives_the_bits_of_the_librarys_round() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.5,
+            -1.5,
+            2.5,
+            0.49999997,
+            -0.49999997,
+            8_388_607.5,
+            8_388_608.0,
+            1e30,
+            -1e30,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            254.5,
+            255.49998,
+        ];
+        // Every step across a few units, and spread over the range quantize sees.
+        xs.extend((0..200_000).map(|i| i as f32 * 0.000_61 - 61.0));
+        xs.extend((0..10_000).map(|i| (i as f32 * 7.77).sin() * 70_000.0));
+        for x in xs {
+            assert_eq!(round(x).to_bits(), x.round().to_bits(), "{x}");
+        }
+        assert!(round(f32::NAN).is_nan());
     }
 
     #[test]
