@@ -160,11 +160,14 @@ pub fn render(
             users: AtomicUsize::new(0),
         })
         .collect();
+    // The nearest depths in one vector: looking each up among the jobs' runs for every
+    // comparison of the sort was a fiftieth of rendering ten thousand spheres.
+    let nears: Vec<f32> = jobs.iter().map(|job| job.near).collect();
     for bin in &mut bins {
         for j in bin.iter() {
             shared[*j].users.fetch_add(1, Ordering::Relaxed);
         }
-        bin.sort_by(|a, b| jobs[*a].near.total_cmp(&jobs[*b].near).then(a.cmp(b)));
+        bin.sort_by(|a, b| nears[*a].total_cmp(&nears[*b]).then(a.cmp(b)));
     }
     let ch = frame.channels;
     let done = AtomicUsize::new(0);

@@ -30,6 +30,10 @@ pub struct ShadedGrid {
     pub bound: [f32; 4],
     /// The same for each row of micropolygons, so a bucket skips the rows it misses.
     pub row_bounds: Vec<[f32; 4]>,
+    /// The nearest depth of each row's micropolygons that can be seen, so a bucket skips
+    /// the rows hidden behind what it holds: half the micropolygons of ten thousand
+    /// spheres sampled covered no sample nearer than what was there.
+    pub row_near: Vec<f32>,
     /// The nearest depth of a micropolygon that can be seen.
     pub near: f32,
     /// The displays' variables at each point: planes of `nu × nv`, channel after channel.
@@ -54,7 +58,10 @@ impl ShadedGrid {
         for j in 0..nv - 1 {
             let [rx0, ry0, rx1, ry1] = self.row_bounds[j];
             let (columns, rows) = samples.cells(rx0, ry0, rx1, ry1);
-            if columns.is_empty() || rows.is_empty() {
+            if columns.is_empty()
+                || rows.is_empty()
+                || samples.hides(self.row_bounds[j], self.row_near[j])
+            {
                 continue;
             }
             for i in 0..nu - 1 {

@@ -501,8 +501,10 @@ impl Hider<'_> {
         let mut bound = NONE;
         let mut near = f32::INFINITY;
         let mut row_bounds = Vec::with_capacity(nv - 1);
+        let mut row_near = Vec::with_capacity(nv - 1);
         for j in 0..nv - 1 {
             let mut row = NONE;
+            let mut row_z = f32::INFINITY;
             for i in 0..nu - 1 {
                 let k = [
                     j * nu + i,
@@ -540,7 +542,7 @@ impl Hider<'_> {
                             row[2].max(c.x),
                             row[3].max(c.y),
                         ];
-                        near = near.min(c.z);
+                        row_z = row_z.min(c.z);
                     }
                 }
                 seen.push(visible);
@@ -551,7 +553,9 @@ impl Hider<'_> {
                 bound[2].max(row[2]),
                 bound[3].max(row[3]),
             ];
+            near = near.min(row_z);
             row_bounds.push(row);
+            row_near.push(row_z);
         }
         let opaque = oi.iter().all(|o| *o >= 1.0);
         ShadedGrid {
@@ -565,6 +569,7 @@ impl Hider<'_> {
             matte: a.matte,
             bound,
             row_bounds,
+            row_near,
             near,
             aov: Vec::new(),
         }
