@@ -231,12 +231,13 @@ fn samples<T: Copy + Default + Send>(
     rows(film, q, chans, (straight, &store), 0..film.height)
 }
 
-/// `samples` of the film's rows `ys` only.
-fn rows<T: Copy + Default + Send>(
+/// `samples` of the film's rows `ys` only. `store` is a type parameter, not a `dyn Fn`:
+/// called through a pointer once per value, it was a thirteenth of a 1920 × 1440 render.
+fn rows<T: Copy + Default + Send, S: Fn(f32) -> T + Sync>(
     film: &Film,
     q: &Quantize,
     chans: &[usize],
-    (straight, store): (bool, &(dyn Fn(f32) -> T + Sync)),
+    (straight, store): (bool, &S),
     ys: Range<usize>,
 ) -> Vec<T> {
     let (w, n) = (film.width, chans.len());
