@@ -47,8 +47,8 @@ const SPRAWL: f32 = 8.0;
 const MEASURE: usize = 7;
 
 /// Points enough for a small piece (a quarter of its surface's parameters or less across
-/// either way), whose lines bend little: measured for itself, each of a primitive's pieces
-/// is measured once per split, and the planning of ten thousand spheres was mostly this.
+/// either way), whose lines bend little: the pieces of ten thousand spheres are measured
+/// hundreds of thousands of times, and their planning was mostly this.
 const MEASURE_SMALL: usize = 3;
 
 /// The largest share of its surface's parameters a piece measured with `MEASURE_SMALL`
@@ -68,10 +68,12 @@ enum Rate {
     /// (a point far beyond the screen): split on by it, never measured again, so
     /// splitting ends.
     Share(usize, usize),
-    /// Its share of the rate its nearest measured ancestor had: split on by it while that
-    /// is more than four grids hold, then measured for itself. Only the pieces near the
-    /// size of a grid are measured, not every split on the way to them; measured, such a
-    /// piece may be found to fit a grid where its guess did not.
+    /// Its share of the rate its nearest measured ancestor had, split on by it: measured
+    /// for itself only where that share is more than one grid holds but no more than four
+    /// (a piece near the size of a few grids), so each branch of splits is measured about
+    /// once near its end rather than at every split. Measuring each piece that fits as
+    /// well gave ten thousand spheres a tenth fewer micropolygons, but cost more time
+    /// measuring than those saved.
     Guess(usize, usize),
 }
 
@@ -250,9 +252,10 @@ impl<'a> Planner<'a> {
     pub fn plan(&mut self, index: usize, prim: &Primitive<'_>, whole: Piece) {
         let m = prim.object_to_camera;
         let side = prim.attributes.shading_rate.max(1e-4).sqrt();
-        // Each piece is measured for itself, so a grid's micropolygons are about
-        // `ShadingRate` on screen wherever it is (the part of a sphere facing the eye and
-        // its limb, a floor near and far), at a power of two of micropolygons each way.
+        // Pieces are measured for themselves near the size of a grid (`Rate`), so a
+        // grid's micropolygons are about `ShadingRate` on screen wherever it is (the part
+        // of a sphere facing the eye and its limb, a floor near and far), at a power of
+        // two of micropolygons each way.
         // Where two grids meet at different rates, the finer is stitched to the coarser
         // (`stitch`), across splits and across a closed surface's seam. A flat piece that
         // nothing displaces needs no stitching: its lines of constant `u` or `v` are
@@ -344,7 +347,9 @@ impl<'a> Planner<'a> {
             };
             let ((su, sv), measured) = match rate {
                 Rate::Share(su, sv) => ((su, sv), None),
-                Rate::Guess(su, sv) if too_big((su / 2, sv / 2)) => ((su, sv), None),
+                Rate::Guess(su, sv) if !too_big((su, sv)) || too_big((su / 2, sv / 2)) => {
+                    ((su, sv), None)
+                }
                 Rate::Measure | Rate::Guess(..) => {
                     let (lu, lv) = measure.extent(&piece);
                     ((segments(lu), segments(lv)), Some((lu, lv)))
