@@ -363,7 +363,8 @@ impl<'a> Planner<'a> {
                     None => su >= sv,
                 };
                 let half = if along_u { (su / 2, sv) } else { (su, sv / 2) };
-                // A piece measured for itself is measured again once it fits (`Rate`).
+                // The halves take halves of the rate, and are measured again near the size
+                // of a few grids (`Rate::Guess`).
                 let next = if width < SMALLEST {
                     Rate::Share(half.0, half.1)
                 } else {
