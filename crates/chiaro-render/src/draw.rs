@@ -418,8 +418,48 @@ pub(crate) struct Queued {
     pub span: Span,
     pub attributes: Attributes,
     pub object_to_camera: Matrix4,
-    pub surface: Instance,
-    pub lights: Vec<Instance>,
+    /// Shared with the primitives queued before and after it under the same shaders: ten
+    /// thousand spheres made thirty allocations each copying them.
+    pub surface: Arc<Instance>,
+    pub lights: Arc<Vec<Instance>>,
+}
+
+/// The surface shader and the lights the last primitive was queued with.
+#[derive(Default)]
+pub(crate) struct Shaders {
+    surface: Option<Arc<Instance>>,
+    lights: Option<Arc<Vec<Instance>>>,
+}
+
+/// Whether two instances are the same shader with the same parameter values and spaces.
+fn same(a: &Instance, b: &Instance) -> bool {
+    Arc::ptr_eq(&a.shader, &b.shader) && a.params == b.params && a.spaces == b.spaces
+}
+
+impl Shaders {
+    /// `surface` and `lights`, shared with the last primitive's where they are the same.
+    fn share(
+        &mut self,
+        surface: &Instance,
+        lights: &[&Instance],
+    ) -> (Arc<Instance>, Arc<Vec<Instance>>) {
+        let surface = match &self.surface {
+            Some(last) if same(last, surface) => Arc::clone(last),
+            _ => Arc::new(surface.clone()),
+        };
+        let lights = match &self.lights {
+            Some(last)
+                if last.len() == lights.len()
+                    && last.iter().zip(lights).all(|(a, b)| same(a, b)) =>
+            {
+                Arc::clone(last)
+            }
+            _ => Arc::new(lights.iter().map(|l| (*l).clone()).collect()),
+        };
+        self.surface = Some(Arc::clone(&surface));
+        self.lights = Some(Arc::clone(&lights));
+        (surface, lights)
+    }
 }
 
 /// The whole surfaces a request describes, as pieces to plan: made one by one as the
@@ -507,24 +547,29 @@ impl Renderer {
         if self.camera.is_none() || placed.is_empty() {
             return;
         }
+        let default;
         let shader = match &self.state.attributes.surface {
-            Some(s) => s.clone(),
+            Some(s) => s,
             None => match self
                 .library
                 .find_for("defaultsurface", Some(ctx.span), ctx.diag)
             {
-                Some(s) => self.state.instance(s, Vec::new()),
+                Some(s) => {
+                    default = self.state.instance(s, Vec::new());
+                    &default
+                }
                 None => return,
             },
         };
-        let lights: Vec<_> = self
+        let lights: Vec<&Instance> = self
             .state
             .attributes
             .lights_on
             .iter()
             .filter_map(|i| self.state.lights.get(*i))
-            .map(|l| l.instance.clone())
+            .map(|l| &l.instance)
             .collect();
+        let (surface, lights) = self.shaders.share(shader, &lights);
         for (pieces, object_to_camera, what) in placed {
             self.queued.push(Queued {
                 pieces,
@@ -532,8 +577,8 @@ impl Renderer {
                 span: ctx.span,
                 attributes: self.state.attributes.clone(),
                 object_to_camera,
-                surface: shader.clone(),
-                lights: lights.clone(),
+                surface: Arc::clone(&surface),
+                lights: Arc::clone(&lights),
             });
         }
     }

@@ -98,6 +98,9 @@ pub struct Renderer {
     pub camera: Option<Camera>,
     /// The primitives of this world, shaded and sampled at `WorldEnd`.
     pub(crate) queued: Vec<crate::draw::Queued>,
+    /// The shaders the last primitive was queued with, shared by the next ones that have
+    /// the same (`Renderer::queue`).
+    pub(crate) shaders: crate::draw::Shaders,
     /// `ObjectBegin` definitions, and the one being read.
     pub(crate) objects: crate::objects::Objects,
     /// `--stats`: statistics even where the scene does not ask.
@@ -125,6 +128,7 @@ impl Renderer {
             progress: None,
             camera: None,
             queued: Vec::new(),
+            shaders: Default::default(),
             objects: Default::default(),
             library,
             output_dir: output_dir.to_owned(),
