@@ -269,7 +269,13 @@ impl<'a> Planner<'a> {
         // (`calculatenormal`) taken across too few points.
         let moved = prim.displacement.is_some() && prim.attributes.displaces();
         let straight = matches!(*whole.surface, Surface::Bilinear { .. }) && !moved;
-        let closed = whole.surface.closed();
+        // Seams are looked for only where there is stitching (not on a mesh's million
+        // flat faces).
+        let closed = if straight {
+            [false, false]
+        } else {
+            whole.surface.closed()
+        };
         let single = |m: &Matrix4| m.m.map(|row| row.map(|x| x as f32));
         let measure = Measure {
             raster: single(&(m * self.camera.raster_from_camera)),
