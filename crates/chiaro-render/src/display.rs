@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use crate::aov::{self, width, Mode};
-use crate::film::{quantize, Film};
+use crate::film::{Film, Quantizer};
 use crate::options::{Display, Quantize};
 
 /// What a display wrote, or why it could not.
@@ -245,17 +245,20 @@ fn rows<T: Copy + Default + Send, S: Fn(f32) -> T + Sync>(
     if w == 0 || n == 0 {
         return out;
     }
+    let quantizer = Quantizer::new(q);
+    let (ox, oy) = film.origin;
     out.par_chunks_mut(w * n).enumerate().for_each(|(r, row)| {
         let y = ys.start + r;
         for (x, values) in row.chunks_exact_mut(n).enumerate() {
             let i = y * w + x;
-            let alpha = film.pixels[i][3];
+            let px = film.pixels[i];
+            let unpremultiply = straight && px[3] > 0.0 && px[3] < 1.0;
             for (value, &c) in values.iter_mut().zip(chans) {
-                let mut v = film.value(i, c);
-                if straight && c < 3 && alpha > 0.0 && alpha < 1.0 {
-                    v /= alpha;
+                let mut v = if c < 4 { px[c] } else { film.value(i, c) };
+                if unpremultiply && c < 3 {
+                    v /= px[3];
                 }
-                *value = store(quantize(v, q, film.origin.0 + x, film.origin.1 + y, c));
+                *value = store(quantizer.apply(v, ox + x, oy + y, c));
             }
         }
     });

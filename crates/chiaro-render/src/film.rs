@@ -135,33 +135,75 @@ fn dither_noise(x: usize, y: usize, channel: usize) -> f32 {
     (h >> 40) as f32 / (1u64 << 23) as f32 - 1.0
 }
 
-/// `value = round(one · v + dither · noise)` clamped to `[min, max]` (RI spec `Quantize`);
-/// `one == 0` leaves the value as it is.
-pub fn quantize(v: f32, q: &Quantize, x: usize, y: usize, channel: usize) -> f32 {
-    if q.one == 0 {
-        return v;
-    }
-    let scaled = q.one as f32 * v + q.dither * dither_noise(x, y, channel);
-    round(scaled).clamp(q.min as f32, q.max as f32)
+/// `Quantize` worked out once per display: `value = round(one · v + dither · noise)`
+/// clamped to `[min, max]` (RI spec), with nothing left to test per value but the two
+/// bounds. Quantizing with `f32::clamp` and a branching round was nearly all of writing
+/// an HD frame, a seventh of the whole render.
+#[derive(Clone, Copy, Debug)]
+pub struct Quantizer {
+    one: f32,
+    min: f32,
+    max: f32,
+    dither: f32,
+    /// `one == 0`: values are left as they are.
+    off: bool,
 }
 
-/// `x.round()` (halves away from zero) in a few instructions: `f32::round` is a call to
-/// the C library on x86-64 without SSE4.1, and it was a fiftieth of a render at
-/// 1920 × 1440, once per channel of every pixel quantized.
-fn round(x: f32) -> f32 {
-    // Beyond 2^23 every float is whole (and NaN stays NaN).
-    if x.is_nan() || x.abs() >= 8_388_608.0 {
-        return x;
+impl Quantizer {
+    pub fn new(q: &Quantize) -> Quantizer {
+        Quantizer {
+            one: q.one as f32,
+            min: q.min as f32,
+            max: q.max as f32,
+            dither: q.dither,
+            off: q.one == 0,
+        }
     }
-    // Truncated toward zero (keeping the sign of a zero), the part left is exact.
+
+    /// The value stored for `v` at channel `channel` of pixel `(x, y)`. NaN stays NaN, as
+    /// `f32::clamp` leaves it; bounds the wrong way round (the request warns) give `min`
+    /// below it and `max` otherwise, rather than a panic.
+    #[inline(always)]
+    pub fn apply(&self, v: f32, x: usize, y: usize, channel: usize) -> f32 {
+        if self.off {
+            return v;
+        }
+        let noise = if self.dither != 0.0 {
+            self.dither * dither_noise(x, y, channel)
+        } else {
+            0.0
+        };
+        let r = round(self.one * v + noise);
+        if r < self.min {
+            self.min
+        } else if r > self.max {
+            self.max
+        } else {
+            r
+        }
+    }
+}
+
+/// `x.round()` (halves away from zero) without a branch the compiler keeps: `f32::round`
+/// is a call to the C library on x86-64 without SSE4.1.
+#[inline(always)]
+fn round(x: f32) -> f32 {
+    // Truncated toward zero (keeping the sign of a zero), the part left is exact while
+    // `|x| < 2^23`; beyond it every float is whole, and NaN fails the test and stays.
     let whole = (x as i32 as f32).copysign(x);
     let part = x - whole;
-    if part >= 0.5 {
-        whole + 1.0
+    let step = if part >= 0.5 {
+        1.0
     } else if part <= -0.5 {
-        whole - 1.0
+        -1.0
     } else {
-        whole
+        0.0
+    };
+    // A sum of zero keeps the sign of `x`, as `-0.3` rounds to `-0`.
+    if x.abs() < 8_388_608.0 {
+        (whole + step).copysign(x)
+    } else {
+        x
     }
 }
 
@@ -177,12 +219,14 @@ mod tests {
             max: 255,
             dither: 0.0,
         };
-        assert_eq!(quantize(0.5, &q, 0, 0, 0), 128.0);
-        assert_eq!(quantize(2.0, &q, 0, 0, 0), 255.0);
-        assert_eq!(quantize(-1.0, &q, 0, 0, 0), 0.0);
-        let d = Quantize { dither: 0.5, ..q };
+        let plain = Quantizer::new(&q);
+        assert_eq!(plain.apply(0.5, 0, 0, 0), 128.0);
+        assert_eq!(plain.apply(2.0, 0, 0, 0), 255.0);
+        assert_eq!(plain.apply(-1.0, 0, 0, 0), 0.0);
+        assert!(plain.apply(f32::NAN, 0, 0, 0).is_nan());
+        let d = Quantizer::new(&Quantize { dither: 0.5, ..q });
         // Dither moves a value by at most half a step, and averages out.
-        let values: Vec<f32> = (0..1000).map(|i| quantize(0.3, &d, i, 3, 0)).collect();
+        let values: Vec<f32> = (0..1000).map(|i| d.apply(0.3, i, 3, 0)).collect();
         assert!(values.iter().all(|v| *v == 76.0 || *v == 77.0));
         let mean = values.iter().sum::<f32>() / 1000.0;
         assert!((mean - 76.5).abs() < 0.1, "{mean}");

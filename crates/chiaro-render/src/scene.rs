@@ -403,12 +403,22 @@ impl CallSink for Renderer {
                 self.options.exposure.gamma = float(&a[1]);
             }
             Request::Quantize => {
-                let q = crate::options::Quantize {
+                let mut q = crate::options::Quantize {
                     one: int(&a[1]),
                     min: int(&a[2]),
                     max: int(&a[3]),
                     dither: float(&a[4]),
                 };
+                if q.min > q.max {
+                    ctx.warning(
+                        "REN0013",
+                        format!(
+                            "Quantize's min {} is above its max {}: they are taken the other way round",
+                            q.min, q.max
+                        ),
+                    );
+                    (q.min, q.max) = (q.max, q.min);
+                }
                 match text(&a[0]) {
                     "rgba" => self.options.color = q,
                     "z" => self.options.depth = q,
