@@ -3,6 +3,7 @@
 //! indices the registers hold (as the bits of an `f32`), so that moves, loads and stores of
 //! strings are the same code as of numbers.
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use chiaro_bytecode::{Base, Register, Value};
@@ -256,14 +257,18 @@ impl<'a> Src<'a> {
     }
 
     /// The first three components at every one of `n` points, in planes (a uniform value
-    /// repeated).
-    pub fn triple_planes(&self, n: usize) -> Vec<f32> {
+    /// repeated): the register itself when it already holds them so, as a varying triple
+    /// does, since copying it was a tenth of a lit grid's shading.
+    pub fn triple_planes(&self, n: usize) -> Cow<'a, [f32]> {
+        if self.varying && self.plane == n && self.data.len() >= 3 * n {
+            return Cow::Borrowed(&self.data[..3 * n]);
+        }
         let mut out = vec![0.0; 3 * n];
         for k in 0..3 {
             for (i, x) in out[k * n..(k + 1) * n].iter_mut().enumerate() {
                 *x = self.at(k, i);
             }
         }
-        out
+        Cow::Owned(out)
     }
 }

@@ -158,6 +158,22 @@ impl<'r> Exec<'r> {
         }
     }
 
+    /// `len` zeros in a buffer freed before, for a built-in's working planes: allocating
+    /// them afresh was a tenth of a lit grid's shading.
+    pub fn scratch(&mut self, len: usize) -> Vec<f32> {
+        let mut v = self.spare.pop().unwrap_or_default();
+        v.clear();
+        v.resize(len, 0.0);
+        v
+    }
+
+    /// Gives a working buffer back for the next `scratch` or `take`.
+    pub fn recycle(&mut self, v: Vec<f32>) {
+        if v.capacity() > 0 {
+            self.spare.push(v);
+        }
+    }
+
     /// Whether import `i` is reported for the first time (and marks it so).
     pub fn first_report(&mut self, import: u32) -> bool {
         let i = import as usize;
@@ -327,25 +343,7 @@ impl<'r> Exec<'r> {
 
     /// A global's current values as a source, without copying them.
     pub fn global_src(&self, name: &str) -> Option<Src<'_>> {
-        if let Some((r, l)) = self.shader.global(name) {
-            return Some(Src::new(&self.regs[r.0 as usize], &l, self.n));
-        }
-        let (_, v) = self.inputs.iter().find(|(n, _)| *n == name)?;
-        Some(if v.len() > 3 {
-            Src::new(
-                v,
-                &Layout {
-                    base: chiaro_bytecode::Base::Vector,
-                    comps: 3,
-                    len: 1,
-                    array: false,
-                    varying: true,
-                },
-                self.n,
-            )
-        } else {
-            Src::uniform(v)
-        })
+        global_source(self.shader, self.regs, self.inputs, self.n, name)
     }
 
     /// The matrix from a named space to `"current"`; an unknown name is reported and
@@ -528,4 +526,34 @@ impl<'r> Exec<'r> {
             }
         }
     }
+}
+
+/// A global's values as a source from the run's parts, so a caller can hold it while it
+/// lends the renderer's services out (as asking for the lights does).
+pub(crate) fn global_source<'a>(
+    shader: &Shader,
+    regs: &'a [Vec<f32>],
+    inputs: &'a [(&'static str, Vec<f32>)],
+    n: usize,
+    name: &str,
+) -> Option<Src<'a>> {
+    if let Some((r, l)) = shader.global(name) {
+        return Some(Src::new(&regs[r.0 as usize], &l, n));
+    }
+    let (_, v) = inputs.iter().find(|(g, _)| *g == name)?;
+    Some(if v.len() > 3 {
+        Src::new(
+            v,
+            &Layout {
+                base: chiaro_bytecode::Base::Vector,
+                comps: 3,
+                len: 1,
+                array: false,
+                varying: true,
+            },
+            n,
+        )
+    } else {
+        Src::uniform(v)
+    })
 }

@@ -3,9 +3,11 @@
 //! outside the light's cone masked off; `illuminate` and `solar` in a light shader set `L`
 //! and run their body on the points inside their cone.
 
+use std::borrow::Cow;
+
 use chiaro_bytecode::{LightLoop, Reg};
 
-use crate::exec::{Exec, Frame, LightSelect};
+use crate::exec::{global_source, Exec, Frame, LightSelect};
 use crate::math::{dot, normalize, V3};
 use crate::services::{Emission, LightQuery};
 
@@ -32,9 +34,10 @@ impl Exec<'_> {
             return;
         }
         let n = self.n;
-        let planes = |name: &str| {
-            self.global_src(name)
-                .map_or_else(|| vec![0.0; 3 * n], |s| s.triple_planes(n))
+        let (shader, regs, inputs) = (self.shader, &*self.regs, self.inputs);
+        let planes = |name: &str| match global_source(shader, regs, inputs, n, name) {
+            Some(s) => s.triple_planes(n),
+            None => Cow::Owned(vec![0.0; 3 * n]),
         };
         let (p, normals) = (planes("P"), planes("N"));
         let query = LightQuery {
@@ -70,6 +73,18 @@ impl Exec<'_> {
         }
     }
 
+    /// `set_triple_global` handing over the planes themselves, where the global varies
+    /// and can hold them as they are.
+    fn put_triple_global(&mut self, name: &str, planes: Vec<f32>) {
+        match self.shader.global(name) {
+            Some((r, l)) if l.varying && planes.len() == 3 * self.n => self.put(r, planes),
+            _ => {
+                self.set_triple_global(name, &planes);
+                self.spare.push(planes);
+            }
+        }
+    }
+
     pub(crate) fn open_light(
         &mut self,
         kind: LightLoop,
@@ -100,11 +115,13 @@ impl Exec<'_> {
             }
             LightLoop::Illuminate | LightLoop::Solar => {
                 let n = self.n;
-                let l: Vec<f32> = if kind == LightLoop::Illuminate {
-                    let ps = self
-                        .global_src("Ps")
-                        .map_or_else(|| vec![0.0; 3 * n], |s| s.triple_planes(n));
-                    let mut l = ps;
+                let mut l = self.spare.pop().unwrap_or_default();
+                l.clear();
+                if kind == LightLoop::Illuminate {
+                    match self.global_src("Ps") {
+                        Some(ps) => l.extend_from_slice(&ps.triple_planes(n)),
+                        None => l.resize(3 * n, 0.0),
+                    }
                     if let Some(from) = position.map(|r| self.src(r)) {
                         for k in 0..3 {
                             let lk = &mut l[k * n..(k + 1) * n];
@@ -118,18 +135,16 @@ impl Exec<'_> {
                             }
                         }
                     }
-                    l
                 } else {
-                    let a = axis.map(|r| self.copy(r));
-                    let mut l = vec![0.0; 3 * n];
-                    for i in 0..n {
-                        let d = a.as_ref().map_or([0.0; 3], |f| f(i));
+                    l.resize(3 * n, 0.0);
+                    if let Some(a) = axis.map(|r| self.src(r)) {
                         for k in 0..3 {
-                            l[k * n + i] = d[k];
+                            for (i, x) in l[k * n..(k + 1) * n].iter_mut().enumerate() {
+                                *x = a.at(k, i);
+                            }
                         }
                     }
-                    l
-                };
+                }
                 if kind == LightLoop::Illuminate {
                     if let (Some(axis), Some(angle)) = (axis, angle) {
                         let (axis, angle) = (self.copy(axis), self.copy(angle));
@@ -140,7 +155,7 @@ impl Exec<'_> {
                 }
                 // The light's own `L` when it has one; kept aside for the surfaces otherwise.
                 if self.shader.global("L").is_some() {
-                    self.set_triple_global("L", &l);
+                    self.put_triple_global("L", l);
                 } else {
                     self.emitted_l = Some(l);
                 }
@@ -193,7 +208,9 @@ impl Exec<'_> {
                 self.light = None;
                 return end_at as usize + 1;
             };
-            let to_light: Vec<f32> = lights[j].l.iter().map(|x| -x).collect();
+            let mut to_light = self.spare.pop().unwrap_or_default();
+            to_light.clear();
+            to_light.extend(lights[j].l.iter().map(|x| -x));
             let lit = &lights[j].lit;
             if !lit.is_empty() {
                 mask.retain(|i| lit[i]);
@@ -217,16 +234,15 @@ impl Exec<'_> {
                 });
             }
             if mask.is_empty() {
+                self.spare.push(to_light);
                 continue;
             }
             self.mask = mask;
-            let (cl, ol) = match self.lights.as_ref().and_then(|l| l.get(j)) {
-                Some(l) => (l.cl.clone(), l.ol.clone()),
-                None => (vec![0.0; 3 * n], vec![0.0; 3 * n]),
-            };
-            self.set_triple_global("L", &to_light);
-            self.set_triple_global("Cl", &cl);
-            self.set_triple_global("Ol", &ol);
+            let lights = self.lights.take().unwrap_or_default();
+            self.set_triple_global("Cl", &lights[j].cl);
+            self.set_triple_global("Ol", &lights[j].ol);
+            self.lights = Some(lights);
+            self.put_triple_global("L", to_light);
             self.light = Some(j);
             return body as usize;
         }

@@ -26,6 +26,8 @@ pub struct Shader {
     /// Per register, whether its first use is a write of every active point outside any
     /// block: such a register need not be zeroed before a run over the whole grid.
     pub(crate) written_first: Vec<bool>,
+    /// Per register, whether it holds a constant.
+    pub(crate) constant: Vec<bool>,
     /// The parameters' names, shared with the light samples that carry their values.
     pub(crate) param_names: Vec<Arc<str>>,
     /// Register files of finished runs, reused by the next (a grid's worth of buffers
@@ -198,6 +200,10 @@ impl Shader {
             Emission::Ambient
         };
         let written_first = written_before_read(&program);
+        let mut constant = vec![false; layouts.len()];
+        for (r, _) in &constants {
+            constant[*r] = true;
+        }
         let param_names = program
             .params
             .iter()
@@ -213,6 +219,7 @@ impl Shader {
             emission,
             program,
             written_first,
+            constant,
             param_names,
             pool: Mutex::new(Vec::new()),
         })
@@ -247,19 +254,19 @@ impl Shader {
         Some((g.reg, self.layouts[g.reg.0 as usize]))
     }
 
-    /// A register file for `n` points: zeros but for the constants, and for the registers
-    /// the code writes whole before reading (left as the last run had them: `zero_all`
-    /// zeros those too, for a run that starts with some points off).
-    pub(crate) fn registers(&self, n: usize) -> Vec<Vec<f32>> {
+    /// A register file for `n` points with the constants set, and whether it is a finished
+    /// run's, holding what that run left (`zero_stale` clears what this run could read of
+    /// it). A fresh one is all zeros but the constants.
+    pub(crate) fn registers(&self, n: usize) -> (Vec<Vec<f32>>, bool) {
         let reused = self.pool.lock().ok().and_then(|mut p| p.pop());
+        let stale = reused.is_some();
         let mut regs = reused.unwrap_or_else(|| vec![Vec::new(); self.layouts.len()]);
-        for ((r, l), skip) in regs.iter_mut().zip(&self.layouts).zip(&self.written_first) {
+        for (r, l) in regs.iter_mut().zip(&self.layouts) {
             let len = l.floats(n);
-            if *skip && r.len() == len {
-                continue;
+            if r.len() != len {
+                r.clear();
+                r.resize(len, 0.0);
             }
-            r.clear();
-            r.resize(len, 0.0);
         }
         for (r, v) in &self.constants {
             let l = &self.layouts[*r];
@@ -268,13 +275,17 @@ impl Shader {
                 regs[*r][k * plane..(k + 1) * plane].fill(*x);
             }
         }
-        regs
+        (regs, stale)
     }
 
-    /// Zeros the registers `registers` left alone.
-    pub(crate) fn zero_all(&self, regs: &mut [Vec<f32>], keep: &[usize]) {
-        for (i, (r, skip)) in regs.iter_mut().zip(&self.written_first).enumerate() {
-            if *skip && !keep.contains(&i) {
+    /// Zeros what a reused register file holds from its last run where this run could
+    /// read it: the registers read before they are written, and when `masked` (points left
+    /// off keep what a register holds) every register, but for the constants and those in
+    /// `given`, which the caller set whole. Zeroing the globals a caller sets anyway was a
+    /// twentieth of a lit grid's shading.
+    pub(crate) fn zero_stale(&self, regs: &mut [Vec<f32>], given: &[usize], masked: bool) {
+        for (i, r) in regs.iter_mut().enumerate() {
+            if (masked || !self.written_first[i]) && !self.constant[i] && !given.contains(&i) {
                 r.fill(0.0);
             }
         }

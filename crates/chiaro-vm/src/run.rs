@@ -35,6 +35,8 @@ pub struct Run<'s> {
     shader: &'s Shader,
     n: usize,
     regs: Vec<Vec<f32>>,
+    /// The register file is a finished run's, not yet cleared of what it left.
+    stale: bool,
     strings: Strings,
     /// Parameter values from the scene, applied after the defaults are computed.
     params: Vec<(Reg, Vec<f32>)>,
@@ -56,11 +58,12 @@ pub struct Run<'s> {
 impl<'s> Run<'s> {
     /// A run of `shader` over `n` points, every register zero but the constants.
     pub fn new(shader: &'s Shader, n: usize) -> Run<'s> {
-        let regs = shader.registers(n);
+        let (regs, stale) = shader.registers(n);
         Run {
             shader,
             n,
             regs,
+            stale,
             strings: Strings::new(Arc::clone(&shader.strings)),
             params: Vec::new(),
             inputs: Vec::new(),
@@ -232,11 +235,14 @@ impl<'s> Run<'s> {
             }
             w
         });
-        if mask.is_some_and(|m| m.iter().any(|on| !on)) {
+        if self.stale {
             // Points left off keep what they hold, which must not be a previous run's.
-            let keep: Vec<usize> = self.given.iter().map(|r| r.0 as usize).collect();
-            shader.zero_all(&mut self.regs, &keep);
+            let masked = mask.is_some_and(|m| m.iter().any(|on| !on));
+            let given: Vec<usize> = self.given.iter().map(|r| r.0 as usize).collect();
+            shader.zero_stale(&mut self.regs, &given, masked);
         }
+        // Run again, the registers hold this run's values.
+        self.stale = true;
         let mut exec = Exec {
             shader,
             regs: &mut self.regs,

@@ -21,11 +21,10 @@ fn points(lanes: Lanes<'_>) -> impl Iterator<Item = usize> + '_ {
 }
 
 /// A triple argument at every point, normalized, in planes (a uniform one repeated).
-fn unit_planes(ex: &Exec<'_>, r: Reg) -> Vec<f32> {
+fn unit_planes(ex: &mut Exec<'_>, r: Reg) -> Vec<f32> {
     let n = ex.n;
-    let v = ex.src(r).triple_planes(n);
-    let mut out = vec![0.0; 3 * n];
-    crate::math::normalize_planes(&v, n, 1.0, &mut out);
+    let mut out = ex.scratch(3 * n);
+    crate::math::normalize_planes(&ex.src(r).triple_planes(n), n, 1.0, &mut out);
     out
 }
 
@@ -44,6 +43,7 @@ fn sum(
     let dl = ex.layout(d);
     let n = ex.n;
     let mut out = ex.take(d, args);
+    let mut w = ex.scratch(n);
     {
         let plane = dl.plane(n);
         let lanes = ex.mask.select(dl.varying);
@@ -52,7 +52,6 @@ fn sum(
                 out[k * plane + i] = 0.0;
             }
         }
-        let mut w = vec![0.0; n];
         let lights = ex.lights.as_deref().unwrap_or(&[]);
         for (l, dir) in lights.iter().zip(&ex.light_dirs).filter(|(l, _)| keep(l)) {
             weights(dir, &mut w);
@@ -76,6 +75,7 @@ fn sum(
             }
         }
     }
+    ex.recycle(w);
     ex.put(d, out);
 }
 
@@ -114,6 +114,7 @@ pub fn diffuse(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
             }
         },
     );
+    ex.recycle(normals);
 }
 
 /// `max(0, N·H)` with `H` halfway between the (unit) directions to the light and the
@@ -143,9 +144,13 @@ fn exponent(roughness: f32) -> f32 {
 }
 
 /// One value per point of a float argument (a uniform one repeated).
-fn per_point(ex: &Exec<'_>, r: Reg) -> Vec<f32> {
+fn per_point(ex: &mut Exec<'_>, r: Reg) -> Vec<f32> {
+    let mut out = ex.scratch(ex.n);
     let s = ex.src(r);
-    (0..ex.n).map(|i| s.at(0, i)).collect()
+    for (i, x) in out.iter_mut().enumerate() {
+        *x = s.at(0, i);
+    }
+    out
 }
 
 /// `w[i] = w[i]^k` by repeated squaring, a few multiplications of whole planes: the usual
@@ -204,6 +209,9 @@ pub fn specular(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
             }
         },
     );
+    ex.recycle(normals);
+    ex.recycle(views);
+    ex.recycle(rough);
 }
 
 pub fn specularbrdf(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
@@ -262,6 +270,9 @@ pub fn phong(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
             }
         },
     );
+    ex.recycle(normals);
+    ex.recycle(views);
+    ex.recycle(size);
 }
 
 /// `clearlighting()` (Pixie): forgets the grid's lights, so the next lighting call runs the
