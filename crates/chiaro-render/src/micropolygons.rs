@@ -186,14 +186,14 @@ struct Shading {
 impl Shading {
     fn new(grid: &ShadedGrid, k: &[usize; 4]) -> Shading {
         let n = grid.nu * grid.nv;
-        let corner = |v: &[f32], x: usize| [v[x], v[n + x], v[2 * n + x]];
-        // Built out rather than by `map`, which stayed a call.
+        // Built out rather than by `map` or a closure per corner, which stayed calls.
         let at = |v: &[f32]| {
+            let (r, g, b) = (&v[..n], &v[n..2 * n], &v[2 * n..3 * n]);
             [
-                corner(v, k[0]),
-                corner(v, k[1]),
-                corner(v, k[2]),
-                corner(v, k[3]),
+                [r[k[0]], g[k[0]], b[k[0]]],
+                [r[k[1]], g[k[1]], b[k[1]]],
+                [r[k[2]], g[k[2]], b[k[2]]],
+                [r[k[3]], g[k[3]], b[k[3]]],
             ]
         };
         let colour = at(&grid.ci);

@@ -165,30 +165,14 @@ impl Exec<'_> {
                 }
                 Dot => {
                     let n = plane;
-                    reading!(x, 3, n, |a| reading!(y, 3, n, |b| fill::<1>(
-                        o,
-                        plane,
-                        lanes,
-                        |i| {
-                            let (p, q) = (a.read(i), b.read(i));
-                            [p[0] * q[0] + p[1] * q[1] + p[2] * q[2]]
-                        }
+                    reading!(x, 3, n, |a| reading!(y, 3, n, |b| dot_loop(
+                        o, plane, lanes, a, b
                     )))
                 }
                 Cross => {
                     let n = plane;
-                    reading!(x, 3, n, |a| reading!(y, 3, n, |b| fill::<3>(
-                        o,
-                        plane,
-                        lanes,
-                        |i| {
-                            let (p, q) = (a.read(i), b.read(i));
-                            [
-                                p[1] * q[2] - p[2] * q[1],
-                                p[2] * q[0] - p[0] * q[2],
-                                p[0] * q[1] - p[1] * q[0],
-                            ]
-                        }
+                    reading!(x, 3, n, |a| reading!(y, 3, n, |b| cross_loop(
+                        o, plane, lanes, a, b
                     )))
                 }
                 Eq | Ne => {
@@ -321,6 +305,30 @@ impl Exec<'_> {
         }
         self.put(dst, out);
     }
+}
+
+/// `a · b` over the grid for one combination of uniform and varying operands. This loop
+/// and `cross_loop` are compiled on their own, as `faceforward`'s is: four of each inside
+/// `binary` left their per-point closures calls.
+#[inline(never)]
+fn dot_loop(o: &mut [f32], plane: usize, lanes: Lanes<'_>, a: impl Read<3>, b: impl Read<3>) {
+    fill::<1>(o, plane, lanes, |i| {
+        let (p, q) = (a.read(i), b.read(i));
+        [p[0] * q[0] + p[1] * q[1] + p[2] * q[2]]
+    })
+}
+
+/// `a × b` over the grid, as `dot_loop`.
+#[inline(never)]
+fn cross_loop(o: &mut [f32], plane: usize, lanes: Lanes<'_>, a: impl Read<3>, b: impl Read<3>) {
+    fill::<3>(o, plane, lanes, |i| {
+        let (p, q) = (a.read(i), b.read(i));
+        [
+            p[1] * q[2] - p[2] * q[1],
+            p[2] * q[0] - p[0] * q[2],
+            p[0] * q[1] - p[1] * q[0],
+        ]
+    })
 }
 
 /// Sets every component of the selected points to `value`.

@@ -6,7 +6,7 @@ use chiaro_bytecode::{Base, Reg};
 use super::{map1, map2, map3, write_arg};
 use crate::data::Read;
 use crate::exec::Exec;
-use crate::lanes::fill;
+use crate::lanes::{fill, Lanes};
 use crate::math::{
     add, cross, dot, length as norm, mat_inverse, mat_mul, normalize as unit, scale, sub,
     transform_normal, transform_point, transform_vector, M16, V3,
@@ -131,14 +131,27 @@ pub fn faceforward(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
             r,
             3,
             n,
-            |c| fill::<3>(&mut out, plane, lanes, |i| {
-                let (v, view, re): (V3, V3, V3) = (a.read(i), b.read(i), c.read(i));
-                let s = if dot(view, re) > 0.0 { -1.0 } else { 1.0 };
-                [v[0] * s, v[1] * s, v[2] * s]
-            })
+            |c| face_forward(&mut out, plane, lanes, (a, b, c))
         )));
     }
     ex.put(d, out);
+}
+
+/// `faceforward`'s loop for one combination of uniform and varying arguments, compiled
+/// on its own: eight of them inside `faceforward` made it big enough that the optimiser
+/// left the per-point closure a call in each.
+#[inline(never)]
+fn face_forward(
+    out: &mut [f32],
+    plane: usize,
+    lanes: Lanes<'_>,
+    (a, b, c): (impl Read<3>, impl Read<3>, impl Read<3>),
+) {
+    fill::<3>(out, plane, lanes, |i| {
+        let (v, view, re): (V3, V3, V3) = (a.read(i), b.read(i), c.read(i));
+        let s = if dot(view, re) > 0.0 { -1.0 } else { 1.0 };
+        [v[0] * s, v[1] * s, v[2] * s]
+    })
 }
 
 pub(crate) fn reflect_value(i: V3, n: V3) -> V3 {
