@@ -172,12 +172,24 @@ impl Spread {
         cells
     }
 
-    /// Filters the resolved colour and alpha of a rectangle's samples (in `samples`' cell
-    /// order) into the pixels of the rectangle `x0, y0, width, height` of the image, which
-    /// should lie inside it with the filter's reach (a pixel whose reach the samples miss
-    /// is weighed by those there are): four floats per pixel. Two sums take the samples in
-    /// turn, so adding one need not wait for the previous.
-    pub fn apply_rgba(&self, samples: &Samples, values: &[[f32; 4]], rect: [usize; 4]) -> Vec<f32> {
+    crate::cpu::dispatched! {
+        /// Filters the resolved colour and alpha of a rectangle's samples (in `samples`' cell
+        /// order) into the pixels of the rectangle `x0, y0, width, height` of the image, which
+        /// should lie inside it with the filter's reach (a pixel whose reach the samples miss
+        /// is weighed by those there are): four floats per pixel. Two sums take the samples in
+        /// turn, so adding one need not wait for the previous.
+        pub fn apply_rgba(&self, samples: &Samples, values: &[[f32; 4]], rect: [usize; 4]) -> Vec<f32>
+            = apply_rgba_here, apply_rgba_avx2
+    }
+
+    /// The body of `apply_rgba`, compiled once per instruction set.
+    #[inline(always)]
+    fn apply_rgba_here<const WIDE: bool>(
+        &self,
+        samples: &Samples,
+        values: &[[f32; 4]],
+        rect: [usize; 4],
+    ) -> Vec<f32> {
         let [_, _, width, height] = rect;
         let mut out = vec![0.0; width * height * 4];
         self.each_pixel(samples, rect, |at, sources| {

@@ -11,6 +11,7 @@
 pub mod aov;
 pub mod buckets;
 pub mod camera;
+mod cpu;
 pub mod display;
 mod draw;
 pub mod film;

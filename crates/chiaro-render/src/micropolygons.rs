@@ -41,10 +41,17 @@ pub struct ShadedGrid {
 }
 
 impl ShadedGrid {
-    /// Samples every visible micropolygon at the samples of `samples`' rectangle: each
-    /// cell its bound overlaps is tested against its two triangles, and what the depth
-    /// test keeps gets its colour and opacity interpolated.
-    pub fn sample(&self, samples: &mut Samples) {
+    crate::cpu::dispatched! {
+        /// Samples every visible micropolygon at the samples of `samples`' rectangle: each
+        /// cell its bound overlaps is tested against its two triangles, and what the depth
+        /// test keeps gets its colour and opacity interpolated.
+        pub fn sample(&self, samples: &mut Samples)
+            = sample_here, sample_avx2
+    }
+
+    /// The body of `sample`, compiled once per instruction set.
+    #[inline(always)]
+    fn sample_here<const WIDE: bool>(&self, samples: &mut Samples) {
         let [x0, y0, x1, y1] = self.bound;
         let (columns, rows) = samples.cells(x0, y0, x1, y1);
         if columns.is_empty() || rows.is_empty() {

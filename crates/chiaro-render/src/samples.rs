@@ -529,11 +529,18 @@ impl Samples {
         }
     }
 
-    /// The colour and alpha of every cell, and its variables (`resolved` gives them):
-    /// its fragments sorted near to far and composited over each other until opaque
-    /// (variables weighted by the mean opacity). The buffers are kept for the next bucket
-    /// rather than made for each.
-    pub fn resolve(&mut self) {
+    crate::cpu::dispatched! {
+        /// The colour and alpha of every cell, and its variables (`resolved` gives them):
+        /// its fragments sorted near to far and composited over each other until opaque
+        /// (variables weighted by the mean opacity). The buffers are kept for the next bucket
+        /// rather than made for each.
+        pub fn resolve(&mut self)
+            = resolve_here, resolve_avx2
+    }
+
+    /// The body of `resolve`, compiled once per instruction set.
+    #[inline(always)]
+    fn resolve_here<const WIDE: bool>(&mut self) {
         let ch = self.channels;
         let count = self.count;
         let (mut colours, mut extra) = (

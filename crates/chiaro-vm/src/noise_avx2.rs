@@ -13,9 +13,13 @@ use crate::noise::{seed, AXIS_PRIME, BOUND, GRAD3};
 /// Points worked at once.
 pub const LANES: usize = 8;
 
-/// Whether this processor runs `noise3` (the standard library caches the answer).
+/// Whether to run `noise3`: where the processor has AVX2 and the environment does not set
+/// `CHIARO_NO_AVX2` (the renderer's switch for running the baseline code everywhere).
 pub fn available() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
+    static WIDE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *WIDE.get_or_init(|| {
+        std::arch::is_x86_feature_detected!("avx2") && std::env::var_os("CHIARO_NO_AVX2").is_none()
+    })
 }
 
 /// The largest coordinate whose cell `_mm256_cvttps_epi32` finds as `noise::split` does

@@ -371,24 +371,69 @@ fn the_printf_scene_prints_from_the_surface_and_from_the_light_ambient_asks_for(
     assert_eq!(light, surface, "{printed}");
 }
 
+/// The picture a scene of the suite renders to in a folder of its own, with the given
+/// arguments and environment.
+fn picture_with(
+    scene: &str,
+    picture: &str,
+    folder: &str,
+    args: &[&str],
+    env: &[(&str, &str)],
+) -> Vec<u8> {
+    let dir = suite(scene);
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(folder);
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
+    let shaders = format!("{}:&", dir.join("shaders").display());
+    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
+        .args(["render", "--shaders", &shaders])
+        .args(args)
+        .arg("-o")
+        .arg(&out)
+        .arg(dir.join("scene.rib"))
+        .envs(env.iter().copied())
+        .output()
+        .expect("chiaro runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::read(out.join(picture)).unwrap()
+}
+
 #[test]
 fn one_thread_and_two_give_the_same_bits() {
-    let dir = suite("tutorial/shadertest");
-    let mut files = Vec::new();
-    for threads in ["1", "2"] {
-        let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("threads{threads}"));
-        let _ = std::fs::remove_dir_all(&out);
-        std::fs::create_dir_all(&out).unwrap();
-        let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
-            .args(["render", "-t", threads, "-o"])
-            .arg(&out)
-            .arg(dir.join("scene.rib"))
-            .output()
-            .expect("chiaro runs");
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        files.push(std::fs::read(out.join("shadertest.tiff")).unwrap());
+    let [one, two] = ["1", "2"].map(|threads| {
+        let folder = format!("threads{threads}");
+        picture_with(
+            "tutorial/shadertest",
+            "shadertest.tiff",
+            &folder,
+            &["-t", threads],
+            &[],
+        )
+    });
+    assert!(one == two, "the pictures differ");
+}
+
+/// Where the processor has AVX2, the hider's loops and the VM's noise run code compiled
+/// for it; `CHIARO_NO_AVX2` runs the baseline code, which must give the same bits (here
+/// with a displacement, a light, a surface and an imager shader of the tutorial's own,
+/// and a noise displacement).
+#[test]
+fn the_baseline_code_and_the_avx2_code_give_the_same_bits() {
+    for (scene, picture) in [
+        ("tutorial/shadertest_full", "shadertest_full.tiff"),
+        ("reyes/floor_displaced", "floor_displaced.tif"),
+    ] {
+        let folder = |kind: &str| format!("{}-{kind}", scene.replace('/', "-"));
+        let wide = picture_with(scene, picture, &folder("wide"), &[], &[]);
+        let baseline = picture_with(
+            scene,
+            picture,
+            &folder("baseline"),
+            &[],
+            &[("CHIARO_NO_AVX2", "1")],
+        );
+        assert!(wide == baseline, "{scene}: the pictures differ");
     }
-    assert!(files[0] == files[1], "the pictures differ");
 }
 
 #[test]
