@@ -5,6 +5,9 @@
 //! benchmark scenes (measured with the whole program built for `x86-64-v3`), and the bits
 //! are the same: Rust fuses no `a * b + c` into one rounding unless asked to.
 
+use bytemuck::cast;
+use wide::f32x4;
+
 /// Whether to run the AVX2 and FMA versions: where the processor has them and the
 /// environment does not set `CHIARO_NO_AVX2`, which runs the baseline code everywhere
 /// (the shading VM's noise too) to compare the two or to rule one out.
@@ -65,3 +68,20 @@ macro_rules! dispatched {
 }
 
 pub(crate) use dispatched;
+
+/// `mask ? a : b` in each lane (`mask` all ones or all zeros): one `blendvps` in the
+/// AVX2 copy of a dispatched loop (`WIDE`), three bitwise operations in the baseline one,
+/// as `wide` compiles its own `select` for the baseline whatever calls it. The sampler
+/// picks a score of times per four cells.
+#[inline(always)]
+pub(crate) fn pick<const WIDE: bool>(mask: f32x4, a: f32x4, b: f32x4) -> f32x4 {
+    #[cfg(target_arch = "x86_64")]
+    if WIDE {
+        use std::arch::x86_64::{__m128, _mm_blendv_ps};
+        let (m, a, b): (__m128, __m128, __m128) = (cast(mask), cast(a), cast(b));
+        // SAFETY: `WIDE` is true only in code `dispatched!` compiled for AVX2, run only
+        // where the processor has it, and with it SSE4.1's `blendvps`.
+        return cast(unsafe { _mm_blendv_ps(b, a, m) });
+    }
+    mask.select(a, b)
+}

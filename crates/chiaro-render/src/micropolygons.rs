@@ -6,6 +6,7 @@ use chiaro_math::Point3;
 
 use wide::f32x4;
 
+use crate::cpu::pick;
 use crate::samples::{Fragment, Samples, LANES};
 
 /// A shaded grid ready to be sampled: its points in raster space (with camera depth), their
@@ -121,7 +122,7 @@ impl ShadedGrid {
                     let mut lane0 = cy * row + first;
                     while lane0 < end {
                         let (x, y, nearest) = samples.lanes(lane0);
-                        let hits = quad.hits(x, y, nearest);
+                        let hits = quad.hits::<WIDE>(x, y, nearest);
                         let valid = (1u32 << (end - lane0).min(LANES)) - 1;
                         let mut bits = hits.bits & valid;
                         if bits == 0 {
@@ -129,10 +130,10 @@ impl ShadedGrid {
                             continue;
                         }
                         let sh = shading.get_or_insert_with(|| Shading::new(self, &k));
-                        let colours = sh.colours(&hits);
+                        let colours = sh.colours::<WIDE>(&hits);
                         if sh.opaque && plain && !self.matte {
                             let valid = FIRST_LANES.simd_lt(f32x4::splat((end - lane0) as f32));
-                            samples.cover(lane0, hits.hit & valid, hits.z, colours);
+                            samples.cover::<WIDE>(lane0, hits.hit & valid, hits.z, colours);
                             lane0 += LANES;
                             continue;
                         }
@@ -223,9 +224,9 @@ impl Shading {
 
     /// The colour at each of `LANES` points `hits` found, per channel.
     #[inline(always)]
-    fn colours(&self, hits: &Hits) -> [f32x4; 3] {
+    fn colours<const WIDE: bool>(&self, hits: &Hits) -> [f32x4; 3] {
         let [[b0, da0, db0], [b1, da1, db1]] = &self.planes;
-        let plane = |a: f32, b: f32| hits.first.select(f32x4::splat(a), f32x4::splat(b));
+        let plane = |a: f32, b: f32| pick::<WIDE>(hits.first, f32x4::splat(a), f32x4::splat(b));
         let channel = |i: usize| {
             let (b, da, db) = (
                 plane(b0[i], b1[i]),
@@ -437,14 +438,14 @@ impl Quad {
     /// Which of `LANES` sample positions the quad covers nearer than their `nearest`
     /// depths: the first triangle a point is in gives its weights and depth.
     #[inline(always)]
-    fn hits(&self, x: f32x4, y: f32x4, nearest: f32x4) -> Hits {
+    fn hits<const WIDE: bool>(&self, x: f32x4, y: f32x4, nearest: f32x4) -> Hits {
         let (a0, a1, a_in) = self.triangles[0].lanes(x, y);
         let (b0, b1, b_in) = self.triangles[1].lanes(x, y);
         let b_in = b_in & !a_in;
         let depth = |l0: f32x4, l1: f32x4, [b, da, db]: &[f32x4; 3]| *b + *da * l0 + *db * l1;
         let za = depth(a0, a1, &self.depth[0]);
         let zb = depth(b0, b1, &self.depth[1]);
-        let zs = a_in.select(za, zb);
+        let zs = pick::<WIDE>(a_in, za, zb);
         let hit = (a_in | b_in) & zs.simd_lt(nearest);
         Hits {
             hit,
@@ -452,8 +453,8 @@ impl Quad {
             second: b_in.to_bitmask(),
             first: a_in,
             z: zs,
-            l0: a_in.select(a0, b0),
-            l1: a_in.select(a1, b1),
+            l0: pick::<WIDE>(a_in, a0, b0),
+            l1: pick::<WIDE>(a_in, a1, b1),
         }
     }
 
@@ -480,7 +481,7 @@ mod tests {
         ];
         let quad = Quad::new(&c);
         let (x, y) = ([0.5, 1.5, 1.0, 0.1], [0.2, 1.9, 1.0, 1.5]);
-        let hits = quad.hits(x.into(), y.into(), f32x4::splat(f32::INFINITY));
+        let hits = quad.hits::<false>(x.into(), y.into(), f32x4::splat(f32::INFINITY));
         assert_eq!(hits.bits, 0b1111);
         for q in 0..4 {
             let t = (hits.second >> q) as usize & 1;
@@ -498,7 +499,7 @@ mod tests {
         // Outside, and behind what the cells hold.
         let (x, y) = ([2.5, -0.1, 1.0, 1.0], [1.0, 1.0, 1.0, 1.0]);
         let nearest = f32x4::from_array([9.0, 9.0, 2.0, 9.0]);
-        let hits = quad.hits(x.into(), y.into(), nearest);
+        let hits = quad.hits::<false>(x.into(), y.into(), nearest);
         assert_eq!(hits.bits, 0b1000);
     }
 }

@@ -471,12 +471,19 @@ impl Samples {
     /// that `hit` marks (nearer than their nearest, as `lanes` gave it): its depths and
     /// colours. The cells left out keep what they hold.
     #[inline]
-    pub fn cover(&mut self, cell: usize, hit: f32x4, z: f32x4, colour: [f32x4; 3]) {
+    pub fn cover<const WIDE: bool>(
+        &mut self,
+        cell: usize,
+        hit: f32x4,
+        z: f32x4,
+        colour: [f32x4; 3],
+    ) {
         let lanes = cell..cell + LANES;
         let store = |plane: &mut [f32], value: f32x4| {
             let old: [f32; LANES] = plane[lanes.clone()].try_into().expect("LANES cells");
             let old = f32x4::from_array(old);
-            plane[lanes.clone()].copy_from_slice(&hit.select(value, old).to_array());
+            plane[lanes.clone()]
+                .copy_from_slice(&crate::cpu::pick::<WIDE>(hit, value, old).to_array());
             old
         };
         let before = store(&mut self.depth, z);
