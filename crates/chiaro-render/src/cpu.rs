@@ -1,5 +1,5 @@
-//! The hider's hottest loops (sampling micropolygons, resolving and filtering samples) are
-//! compiled twice: for the x86-64 baseline the project builds for, and with AVX2 and FMA,
+//! The hider's hottest loops (its own part of a grid, sampling micropolygons, resolving
+//! and filtering samples) are compiled twice: for the x86-64 baseline the project builds for, and with AVX2 and FMA,
 //! chosen at run time where the processor has them. With the wider set the compiler's
 //! three-operand and 256-bit instructions took a sixth fewer instructions to render the
 //! benchmark scenes (measured with the whole program built for `x86-64-v3`), and the bits
