@@ -1,9 +1,10 @@
 //! The hider's hottest loops (its own part of a grid, sampling micropolygons, resolving
-//! and filtering samples) are compiled twice: for the x86-64 baseline the project builds for, and with AVX2 and FMA,
-//! chosen at run time where the processor has them. With the wider set the compiler's
-//! three-operand and 256-bit instructions took a sixth fewer instructions to render the
-//! benchmark scenes (measured with the whole program built for `x86-64-v3`), and the bits
-//! are the same: Rust fuses no `a * b + c` into one rounding unless asked to.
+//! and filtering samples) are compiled twice: for the x86-64 baseline the project builds
+//! for, and with AVX2 and FMA, chosen at run time where the processor has them. Built
+//! whole for `x86-64-v3`, the program took a sixth fewer instructions to render the
+//! benchmark scenes; these copies, with `blendvps` for picking lanes, take a tenth fewer
+//! (`shadertest_hd` and `fbm_hd` at a third of their size). The bits are the same: Rust
+//! fuses no `a * b + c` into one rounding unless asked to.
 
 use bytemuck::cast;
 use wide::f32x4;
