@@ -258,7 +258,7 @@ impl<'a> Src<'a> {
 
     /// The first three components at every one of `n` points, in planes (a uniform value
     /// repeated): the register itself when it already holds them so, as a varying triple
-    /// does, since copying it was a tenth of a lit grid's shading.
+    /// does. Copied into a zeroed buffer, it was a twentieth of a lit grid's shading.
     pub fn triple_planes(&self, n: usize) -> Cow<'a, [f32]> {
         if self.varying && self.plane == n && self.data.len() >= 3 * n {
             return Cow::Borrowed(&self.data[..3 * n]);

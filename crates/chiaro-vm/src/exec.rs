@@ -158,8 +158,8 @@ impl<'r> Exec<'r> {
         }
     }
 
-    /// `len` zeros in a buffer freed before, for a built-in's working planes: allocating
-    /// them afresh was a tenth of a lit grid's shading.
+    /// `len` zeros in a buffer freed before, for a built-in's working planes: allocated
+    /// afresh at every call, they were much of the time a lit grid spent in `malloc`.
     pub fn scratch(&mut self, len: usize) -> Vec<f32> {
         let mut v = self.spare.pop().unwrap_or_default();
         v.clear();
