@@ -6,7 +6,6 @@
 //! (`shadertest_hd` and `fbm_hd` at a third of their size). The bits are the same: Rust
 //! fuses no `a * b + c` into one rounding unless asked to.
 
-use bytemuck::cast;
 use wide::f32x4;
 
 /// Whether to run the AVX2 and FMA versions: where the processor has them and the
@@ -78,6 +77,7 @@ pub(crate) use dispatched;
 pub(crate) fn pick<const WIDE: bool>(mask: f32x4, a: f32x4, b: f32x4) -> f32x4 {
     #[cfg(target_arch = "x86_64")]
     if WIDE {
+        use bytemuck::cast;
         use std::arch::x86_64::{__m128, _mm_blendv_ps};
         let (m, a, b): (__m128, __m128, __m128) = (cast(mask), cast(a), cast(b));
         // SAFETY: `WIDE` is true only in code `dispatched!` compiled for AVX2, run only
