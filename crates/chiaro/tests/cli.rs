@@ -369,6 +369,21 @@ fn render_cuts_down_sampling_that_would_exhaust_memory_and_says_so() {
 }
 
 #[test]
+fn render_takes_quantize_bounds_given_the_wrong_way_round_and_says_so() {
+    // `f32::clamp` panics on a minimum above the maximum: this crashed the renderer.
+    let (dir, err, ok) = render_rib(
+        "quantize.rib",
+        "Display \"quantize.tif\" \"file\" \"rgba\"\nFormat 4 4 1\nQuantize \"rgba\" 255 255 0 0.5\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    );
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("quantize.rib:3:1: warning[REN0013]: Quantize's min 255 is above its max 0"),
+        "{err}"
+    );
+    assert!(dir.join("quantize.tif").is_file());
+}
+
+#[test]
 fn render_refuses_an_image_too_big_to_hold_and_renders_the_default_size() {
     let (dir, err, _) = render_rib(
         "huge.rib",
