@@ -36,6 +36,16 @@ fn render_into(scene: &str, folder: &str) -> (PathBuf, String) {
 /// Runs `chiaro render` on a scene, with its shaders, into a fresh folder; returns the
 /// folder and what it wrote on standard output and standard error.
 fn run(scene: &str, folder: &str) -> (PathBuf, String, String) {
+    run_with(scene, folder, &[], &[])
+}
+
+/// `run` with more arguments and environment variables.
+fn run_with(
+    scene: &str,
+    folder: &str,
+    args: &[&str],
+    env: &[(&str, &str)],
+) -> (PathBuf, String, String) {
     let dir = suite(scene);
     let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join("testsuite")
@@ -44,9 +54,12 @@ fn run(scene: &str, folder: &str) -> (PathBuf, String, String) {
     std::fs::create_dir_all(&out).unwrap();
     let shaders = format!("{}:&", dir.join("shaders").display());
     let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
-        .args(["render", "--shaders", &shaders, "-o"])
+        .args(["render", "--shaders", &shaders])
+        .args(args)
+        .arg("-o")
         .arg(&out)
         .arg(dir.join("scene.rib"))
+        .envs(env.iter().copied())
         .output()
         .expect("chiaro runs");
     let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
@@ -380,21 +393,7 @@ fn picture_with(
     args: &[&str],
     env: &[(&str, &str)],
 ) -> Vec<u8> {
-    let dir = suite(scene);
-    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(folder);
-    let _ = std::fs::remove_dir_all(&out);
-    std::fs::create_dir_all(&out).unwrap();
-    let shaders = format!("{}:&", dir.join("shaders").display());
-    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
-        .args(["render", "--shaders", &shaders])
-        .args(args)
-        .arg("-o")
-        .arg(&out)
-        .arg(dir.join("scene.rib"))
-        .envs(env.iter().copied())
-        .output()
-        .expect("chiaro runs");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (out, _, _) = run_with(scene, folder, args, env);
     std::fs::read(out.join(picture)).unwrap()
 }
 
