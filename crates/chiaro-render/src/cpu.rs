@@ -8,17 +8,11 @@
 
 use wide::f32x4;
 
-/// Whether to run the AVX2 and FMA versions: where the processor has them and the
-/// environment does not set `CHIARO_NO_AVX2`, which runs the baseline code everywhere
-/// (the shading VM's noise too) to compare the two or to rule one out.
+/// Whether to run the AVX2 and FMA versions: the shading VM's answer, so that one
+/// `CHIARO_NO_AVX2` in the environment runs the baseline code everywhere.
 #[cfg(target_arch = "x86_64")]
 pub fn avx2() -> bool {
-    static WIDE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *WIDE.get_or_init(|| {
-        std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("fma")
-            && std::env::var_os("CHIARO_NO_AVX2").is_none()
-    })
+    chiaro_vm::simd::avx2()
 }
 
 /// Defines the method `$name`, running `$here` (an `#[inline(always)]` method taking the

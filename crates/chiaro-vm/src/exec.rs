@@ -158,11 +158,12 @@ impl<'r> Exec<'r> {
         }
     }
 
-    /// `len` zeros in a buffer freed before, for a built-in's working planes: allocated
-    /// afresh at every call, they were much of the time a lit grid spent in `malloc`.
+    /// A buffer of `len` values freed before, for working planes a built-in writes whole
+    /// before it reads them: allocated afresh at every call, they were much of the time a
+    /// lit grid spent in `malloc`, and zeroing them a twentieth of its time in `memset`.
+    /// What they hold is whatever their last use left.
     pub fn scratch(&mut self, len: usize) -> Vec<f32> {
         let mut v = self.spare.pop().unwrap_or_default();
-        v.clear();
         v.resize(len, 0.0);
         v
     }

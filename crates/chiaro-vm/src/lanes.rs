@@ -63,17 +63,27 @@ impl Mask {
 
     /// Turns on the points of `other`.
     pub fn union(&mut self, other: &Mask) {
-        let mut count = 0;
-        for (a, b) in self.on.iter_mut().zip(&other.on) {
-            *a |= *b;
-            count += usize::from(*a);
-        }
-        self.count = count;
+        self.combine(other, |a, b| a | b);
     }
 
     /// Turns off the points of `other`.
     pub fn subtract(&mut self, other: &Mask) {
-        self.retain(|i| !other.on[i]);
+        self.combine(other, |a, b| a & !b);
+    }
+
+    /// Sets each point to `f(self, other)`, for an `f` that leaves a point as it is where
+    /// `other` has it off. Nothing changes when `other` is empty, the usual case: a block
+    /// ends that no point left early (a point light's run went over every point, twice).
+    fn combine(&mut self, other: &Mask, f: impl Fn(bool, bool) -> bool) {
+        if other.count == 0 {
+            return;
+        }
+        let mut count = 0;
+        for (a, b) in self.on.iter_mut().zip(&other.on) {
+            *a = f(*a, *b);
+            count += usize::from(*a);
+        }
+        self.count = count;
     }
 
     pub fn clear(&mut self) {
@@ -91,36 +101,38 @@ pub enum Lanes<'a> {
     Some(&'a [bool]),
 }
 
-/// Writes `f(i)` into the `D` planes of `out` (each `plane` long) at every point `lanes`
-/// names; the others keep their values.
-#[inline(always)]
-pub fn fill<const D: usize>(
-    out: &mut [f32],
-    plane: usize,
-    lanes: Lanes<'_>,
-    f: impl Fn(usize) -> [f32; D],
-) {
-    let mut planes = out.chunks_exact_mut(plane);
-    let mut p: [&mut [f32]; D] = std::array::from_fn(|_| planes.next().unwrap_or_default());
-    match lanes {
-        Lanes::All(n) => {
-            for pk in p.iter_mut() {
-                let taken = std::mem::take(pk);
-                *pk = &mut taken[..n];
-            }
-            #[allow(clippy::needless_range_loop)] // `i` indexes D planes at once
-            for i in 0..n {
-                let r = f(i);
-                for k in 0..D {
-                    p[k][i] = r[k];
+crate::simd::dispatched! {
+    /// Writes `f(i)` into the `D` planes of `out` (each `plane` long) at every point `lanes`
+    /// names; the others keep their values.
+    #[inline]
+    pub fn fill<const D: usize>(
+        out: &mut [f32],
+        plane: usize,
+        lanes: Lanes<'_>,
+        f: impl Fn(usize) -> [f32; D],
+    )     {
+        let mut planes = out.chunks_exact_mut(plane);
+        let mut p: [&mut [f32]; D] = std::array::from_fn(|_| planes.next().unwrap_or_default());
+        match lanes {
+            Lanes::All(n) => {
+                for pk in p.iter_mut() {
+                    let taken = std::mem::take(pk);
+                    *pk = &mut taken[..n];
+                }
+                #[allow(clippy::needless_range_loop)] // `i` indexes D planes at once
+                for i in 0..n {
+                    let r = f(i);
+                    for k in 0..D {
+                        p[k][i] = r[k];
+                    }
                 }
             }
-        }
-        Lanes::Some(on) => {
-            for (i, _) in on.iter().enumerate().filter(|(_, on)| **on) {
-                let r = f(i);
-                for k in 0..D {
-                    p[k][i] = r[k];
+            Lanes::Some(on) => {
+                for (i, _) in on.iter().enumerate().filter(|(_, on)| **on) {
+                    let r = f(i);
+                    for k in 0..D {
+                        p[k][i] = r[k];
+                    }
                 }
             }
         }

@@ -38,6 +38,7 @@ mod ops;
 mod report;
 mod run;
 mod services;
+pub mod simd;
 mod spline;
 pub mod synthetic;
 

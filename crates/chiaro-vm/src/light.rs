@@ -46,16 +46,18 @@ impl Exec<'_> {
             n: &normals,
         };
         let lights = self.services.lights(&query);
-        self.light_dirs = lights
-            .iter()
-            .map(|l| {
-                let mut d = vec![0.0; 3 * n];
-                if l.l.len() >= 3 * n {
-                    crate::math::normalize_planes(&l.l, n, -1.0, &mut d);
-                }
-                d
-            })
-            .collect();
+        drop((p, normals));
+        let mut dirs = std::mem::take(&mut self.light_dirs);
+        for l in &lights {
+            let mut d = self.scratch(3 * n);
+            if l.l.len() >= 3 * n {
+                crate::math::normalize_planes(&l.l, n, -1.0, &mut d);
+            } else {
+                d.fill(0.0);
+            }
+            dirs.push(d);
+        }
+        self.light_dirs = dirs;
         self.lights = Some(lights);
     }
 

@@ -56,19 +56,21 @@ pub fn normalize(a: V3) -> V3 {
     }
 }
 
-/// Normalizes triples held in three planes of `n` into `out` (three planes), scaled by
-/// `sign`: a loop over slices, so it vectorises; zero vectors stay zero.
-pub fn normalize_planes(v: &[f32], n: usize, sign: f32, out: &mut [f32]) {
-    let (x, rest) = v.split_at(n);
-    let (y, z) = rest.split_at(n);
-    let (ox, rest) = out.split_at_mut(n);
-    let (oy, oz) = rest.split_at_mut(n);
-    let inputs = x.iter().zip(y).zip(&z[..n]);
-    let outputs = ox.iter_mut().zip(oy.iter_mut()).zip(oz[..n].iter_mut());
-    for (((x, y), z), ((ox, oy), oz)) in inputs.zip(outputs) {
-        let len = (x * x + y * y + z * z).sqrt();
-        let s = if len > 0.0 { sign / len } else { 0.0 };
-        (*ox, *oy, *oz) = (x * s, y * s, z * s);
+crate::simd::dispatched! {
+    /// Normalizes triples held in three planes of `n` into `out` (three planes), scaled by
+    /// `sign`: a loop over slices, so it vectorises; zero vectors stay zero.
+    pub fn normalize_planes(v: &[f32], n: usize, sign: f32, out: &mut [f32]) {
+        let (x, rest) = v.split_at(n);
+        let (y, z) = rest.split_at(n);
+        let (ox, rest) = out.split_at_mut(n);
+        let (oy, oz) = rest.split_at_mut(n);
+        let inputs = x.iter().zip(y).zip(&z[..n]);
+        let outputs = ox.iter_mut().zip(oy.iter_mut()).zip(oz[..n].iter_mut());
+        for (((x, y), z), ((ox, oy), oz)) in inputs.zip(outputs) {
+            let len = (x * x + y * y + z * z).sqrt();
+            let s = if len > 0.0 { sign / len } else { 0.0 };
+            (*ox, *oy, *oz) = (x * s, y * s, z * s);
+        }
     }
 }
 

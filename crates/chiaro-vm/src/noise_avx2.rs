@@ -13,15 +13,6 @@ use crate::noise::{seed, AXIS_PRIME, BOUND, GRAD3};
 /// Points worked at once.
 pub const LANES: usize = 8;
 
-/// Whether to run `noise3`: where the processor has AVX2 and the environment does not set
-/// `CHIARO_NO_AVX2` (the renderer's switch for running the baseline code everywhere).
-pub fn available() -> bool {
-    static WIDE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *WIDE.get_or_init(|| {
-        std::arch::is_x86_feature_detected!("avx2") && std::env::var_os("CHIARO_NO_AVX2").is_none()
-    })
-}
-
 /// The largest coordinate whose cell `_mm256_cvttps_epi32` finds as `noise::split` does
 /// (beyond it, and for NaN, the scalar cast saturates where the vector one does not).
 const LARGEST: f32 = 2_147_483_520.0;
@@ -202,7 +193,7 @@ mod tests {
 
     #[test]
     fn eight_points_give_the_bits_of_one_at_a_time() {
-        if !available() {
+        if !crate::simd::avx2() {
             println!("no AVX2 here: nothing to compare");
             return;
         }

@@ -9,26 +9,28 @@ use crate::exec::Exec;
 use crate::lanes::{fill, Lanes};
 use crate::math::{mat_inverse, mat_mul};
 
-/// Writes component `k` of every selected point from `f(k, i)`.
-fn per_component(
-    out: &mut [f32],
-    plane: usize,
-    width: usize,
-    lanes: Lanes<'_>,
-    f: impl Fn(usize, usize) -> f32,
-) {
-    for k in 0..width {
-        let o = &mut out[k * plane..(k + 1) * plane];
-        match lanes {
-            Lanes::All(n) => {
-                for (i, x) in o[..n].iter_mut().enumerate() {
-                    *x = f(k, i);
-                }
-            }
-            Lanes::Some(on) => {
-                for (i, x) in o.iter_mut().enumerate() {
-                    if on[i] {
+crate::simd::dispatched! {
+    /// Writes component `k` of every selected point from `f(k, i)`.
+    fn per_component(
+        out: &mut [f32],
+        plane: usize,
+        width: usize,
+        lanes: Lanes<'_>,
+        f: impl Fn(usize, usize) -> f32,
+    ) {
+        for k in 0..width {
+            let o = &mut out[k * plane..(k + 1) * plane];
+            match lanes {
+                Lanes::All(n) => {
+                    for (i, x) in o[..n].iter_mut().enumerate() {
                         *x = f(k, i);
+                    }
+                }
+                Lanes::Some(on) => {
+                    for (i, x) in o.iter_mut().enumerate() {
+                        if on[i] {
+                            *x = f(k, i);
+                        }
                     }
                 }
             }
@@ -336,44 +338,46 @@ pub(crate) fn fill_value(out: &mut [f32], layout: Layout, n: usize, lanes: Lanes
     per_component(out, layout.plane(n), layout.width(), lanes, |_, _| value);
 }
 
-/// One component of `a op b` for `+ - * /` (division by zero gives 0): loops the
-/// compiler vectorises, one per kind of operand, so the common case costs what the
-/// arithmetic does.
-fn arithmetic(op: BinaryOp, out: &mut [f32], a: Plane<'_>, b: Plane<'_>, lanes: Lanes<'_>) {
-    macro_rules! run {
-        ($f:expr) => {{
-            let f = $f;
-            match (a, b, lanes) {
-                (Plane::Varying(a), Plane::Varying(b), Lanes::All(n)) => {
-                    for ((o, a), b) in out[..n].iter_mut().zip(&a[..n]).zip(&b[..n]) {
-                        *o = f(*a, *b);
+crate::simd::dispatched! {
+    /// One component of `a op b` for `+ - * /` (division by zero gives 0): loops the
+    /// compiler vectorises, one per kind of operand, so the common case costs what the
+    /// arithmetic does.
+    fn arithmetic(op: BinaryOp, out: &mut [f32], a: Plane<'_>, b: Plane<'_>, lanes: Lanes<'_>) {
+        macro_rules! run {
+            ($f:expr) => {{
+                let f = $f;
+                match (a, b, lanes) {
+                    (Plane::Varying(a), Plane::Varying(b), Lanes::All(n)) => {
+                        for ((o, a), b) in out[..n].iter_mut().zip(&a[..n]).zip(&b[..n]) {
+                            *o = f(*a, *b);
+                        }
+                    }
+                    (Plane::Varying(a), Plane::Uniform(b), Lanes::All(n)) => {
+                        for (o, a) in out[..n].iter_mut().zip(&a[..n]) {
+                            *o = f(*a, b);
+                        }
+                    }
+                    (Plane::Uniform(a), Plane::Varying(b), Lanes::All(n)) => {
+                        for (o, b) in out[..n].iter_mut().zip(&b[..n]) {
+                            *o = f(a, *b);
+                        }
+                    }
+                    (Plane::Uniform(a), Plane::Uniform(b), Lanes::All(n)) => out[..n].fill(f(a, b)),
+                    (a, b, Lanes::Some(on)) => {
+                        for (i, (o, on)) in out.iter_mut().zip(on).enumerate() {
+                            let r = f(a.at(i), b.at(i));
+                            *o = if *on { r } else { *o };
+                        }
                     }
                 }
-                (Plane::Varying(a), Plane::Uniform(b), Lanes::All(n)) => {
-                    for (o, a) in out[..n].iter_mut().zip(&a[..n]) {
-                        *o = f(*a, b);
-                    }
-                }
-                (Plane::Uniform(a), Plane::Varying(b), Lanes::All(n)) => {
-                    for (o, b) in out[..n].iter_mut().zip(&b[..n]) {
-                        *o = f(a, *b);
-                    }
-                }
-                (Plane::Uniform(a), Plane::Uniform(b), Lanes::All(n)) => out[..n].fill(f(a, b)),
-                (a, b, Lanes::Some(on)) => {
-                    for (i, (o, on)) in out.iter_mut().zip(on).enumerate() {
-                        let r = f(a.at(i), b.at(i));
-                        *o = if *on { r } else { *o };
-                    }
-                }
-            }
-        }};
-    }
-    match op {
-        BinaryOp::Add => run!(|p: f32, q: f32| p + q),
-        BinaryOp::Sub => run!(|p: f32, q: f32| p - q),
-        BinaryOp::Mul => run!(|p: f32, q: f32| p * q),
-        _ => run!(|p: f32, q: f32| if q == 0.0 { 0.0 } else { p / q }),
+            }};
+        }
+        match op {
+            BinaryOp::Add => run!(|p: f32, q: f32| p + q),
+            BinaryOp::Sub => run!(|p: f32, q: f32| p - q),
+            BinaryOp::Mul => run!(|p: f32, q: f32| p * q),
+            _ => run!(|p: f32, q: f32| if q == 0.0 { 0.0 } else { p / q }),
+        }
     }
 }
 

@@ -11,7 +11,7 @@ use crate::data::{broadcast, Layout, Strings};
 use crate::exec::Exec;
 use crate::grid::Grid;
 use crate::lanes::Mask;
-use crate::load::Shader;
+use crate::load::{Registers, Shader};
 use crate::report::{Report, Site};
 use crate::services::{Answer, Emission, LightParam, LightQuery, LightSample, RendererServices};
 use chiaro_diag::closest;
@@ -35,6 +35,8 @@ pub struct Run<'s> {
     shader: &'s Shader,
     n: usize,
     regs: Vec<Vec<f32>>,
+    /// Working buffers for the built-ins, kept from run to run.
+    spare: Vec<Vec<f32>>,
     /// The register file is a finished run's, not yet cleared of what it left.
     stale: bool,
     strings: Strings,
@@ -58,11 +60,12 @@ pub struct Run<'s> {
 impl<'s> Run<'s> {
     /// A run of `shader` over `n` points, every register zero but the constants.
     pub fn new(shader: &'s Shader, n: usize) -> Run<'s> {
-        let (regs, stale) = shader.registers(n);
+        let (file, stale) = shader.registers(n);
         Run {
             shader,
             n,
-            regs,
+            regs: file.regs,
+            spare: file.spare,
             stale,
             strings: Strings::new(Arc::clone(&shader.strings)),
             params: Vec::new(),
@@ -269,12 +272,15 @@ impl<'s> Run<'s> {
             written,
             unanswered: Vec::new(),
             frames: Vec::new(),
-            spare: Vec::new(),
+            spare: std::mem::take(&mut self.spare),
             loop_limit: self.loop_limit,
         };
         exec.run(true);
         for (r, v) in &self.params {
-            exec.put(*r, v.clone());
+            let mut value = exec.take(*r, &[]);
+            value.clear();
+            value.extend_from_slice(v);
+            exec.put(*r, value);
         }
         match mask {
             Some(m) if m.len() == n => exec.mask = Mask::from_lanes(m.to_vec()),
@@ -285,6 +291,9 @@ impl<'s> Run<'s> {
 
         exec.run(false);
         check_outputs(&mut exec);
+        let dirs = std::mem::take(&mut exec.light_dirs);
+        exec.spare.extend(dirs);
+        self.spare = std::mem::take(&mut exec.spare);
         self.emitted_l = exec.emitted_l.take();
         self.lit = exec.emitted.take().map(|m| m.lanes().to_vec());
     }
@@ -366,7 +375,12 @@ impl<'s> Run<'s> {
 
 impl Drop for Run<'_> {
     fn drop(&mut self) {
-        self.shader.recycle(std::mem::take(&mut self.regs));
+        // As many working buffers as a lit grid's built-ins hold at once, and no more.
+        self.spare.truncate(16);
+        self.shader.recycle(Registers {
+            regs: std::mem::take(&mut self.regs),
+            spare: std::mem::take(&mut self.spare),
+        });
     }
 }
 

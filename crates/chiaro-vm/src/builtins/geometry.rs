@@ -241,8 +241,13 @@ fn call_matrix(ex: &mut Exec<'_>, args: &[Reg]) -> M16 {
         }
         _ => {
             let (from, to) = (ex.text(args[0]), ex.text(args[1]));
-            let (f, t) = (ex.space(&from), ex.space(&to));
-            mat_mul(&f, &mat_inverse(&t))
+            let f = ex.space(&from);
+            // Into "current", as every light's `point "shader" (0, 0, 0)` default goes:
+            // inverting the identity was a tenth of a point light's run on a small grid.
+            if to == "current" {
+                return f;
+            }
+            mat_mul(&f, &mat_inverse(&ex.space(&to)))
         }
     }
 }

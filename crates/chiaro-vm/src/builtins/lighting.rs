@@ -47,9 +47,14 @@ fn sum(
     {
         let plane = dl.plane(n);
         let lanes = ex.mask.select(dl.varying);
-        for i in points(lanes) {
-            for k in 0..3 {
-                out[k * plane + i] = 0.0;
+        match lanes {
+            Lanes::All(n) => (0..3).for_each(|k| out[k * plane..k * plane + n].fill(0.0)),
+            Lanes::Some(_) => {
+                for i in points(lanes) {
+                    for k in 0..3 {
+                        out[k * plane + i] = 0.0;
+                    }
+                }
             }
         }
         let lights = ex.lights.as_deref().unwrap_or(&[]);
@@ -57,14 +62,7 @@ fn sum(
             weights(dir, &mut w);
             let everywhere = l.lit.iter().all(|x| *x);
             match lanes {
-                Lanes::All(_) if everywhere && plane == n => {
-                    for k in 0..3 {
-                        let cl = &l.cl[k * n..(k + 1) * n];
-                        for ((o, w), c) in out[k * n..(k + 1) * n].iter_mut().zip(&w).zip(cl) {
-                            *o += w * c;
-                        }
-                    }
-                }
+                Lanes::All(_) if everywhere && plane == n => add_weighted(&mut out, &w, &l.cl, n),
                 _ => {
                     for i in points(lanes).filter(|i| l.lit.is_empty() || l.lit[*i]) {
                         for k in 0..3 {
@@ -77,6 +75,18 @@ fn sum(
     }
     ex.recycle(w);
     ex.put(d, out);
+}
+
+crate::simd::dispatched! {
+    /// `out += w · cl` over the three planes of `n` points.
+    fn add_weighted(out: &mut [f32], w: &[f32], cl: &[f32], n: usize) {
+        for k in 0..3 {
+            let cl = &cl[k * n..(k + 1) * n];
+            for ((o, w), c) in out[k * n..(k + 1) * n].iter_mut().zip(w).zip(cl) {
+                *o += w * c;
+            }
+        }
+    }
 }
 
 pub fn ambient(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
@@ -108,13 +118,18 @@ pub fn diffuse(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
         dst,
         args,
         |l| lit(l) && !l.nondiffuse,
-        |dir, w| {
-            for ((w, d), nn) in w.iter_mut().zip(triples(dir, n)).zip(triples(&normals, n)) {
-                *w = dot(d, nn).max(0.0);
-            }
-        },
+        |dir, w| diffuse_weights(dir, &normals, n, w),
     );
     ex.recycle(normals);
+}
+
+crate::simd::dispatched! {
+    /// `max(0, N·L)` at each point, for unit directions to the light.
+    fn diffuse_weights(dir: &[f32], normals: &[f32], n: usize, w: &mut [f32]) {
+        for ((w, d), nn) in w.iter_mut().zip(triples(dir, n)).zip(triples(normals, n)) {
+            *w = dot(d, nn).max(0.0);
+        }
+    }
 }
 
 /// `max(0, N·H)` with `H` halfway between the (unit) directions to the light and the
@@ -153,18 +168,23 @@ fn per_point(ex: &mut Exec<'_>, r: Reg) -> Vec<f32> {
     out
 }
 
-/// `w[i] = w[i]^k` by repeated squaring, a few multiplications of whole planes: the usual
-/// highlight (`roughness` 0.1, 0.05...) has a whole-number exponent.
+/// `w[i] = w[i]^k` by repeated squaring, a few multiplications of whole runs of points:
+/// the usual highlight (`roughness` 0.1, 0.05...) has a whole-number exponent.
+#[inline]
 fn power_by_squaring(w: &mut [f32], k: u32) {
-    let mut base = w.to_vec();
-    w.fill(1.0);
-    let mut k = k;
-    while k > 0 {
-        if k & 1 == 1 {
-            w.iter_mut().zip(&base).for_each(|(r, b)| *r *= b);
+    for run in w.chunks_mut(64) {
+        let mut base = [0.0f32; 64];
+        let base = &mut base[..run.len()];
+        base.copy_from_slice(run);
+        run.fill(1.0);
+        let mut k = k;
+        while k > 0 {
+            if k & 1 == 1 {
+                run.iter_mut().zip(&*base).for_each(|(r, b)| *r *= b);
+            }
+            base.iter_mut().for_each(|b| *b *= *b);
+            k >>= 1;
         }
-        base.iter_mut().for_each(|b| *b *= *b);
-        k >>= 1;
     }
 }
 
@@ -190,28 +210,41 @@ pub fn specular(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
         dst,
         args,
         |l| lit(l) && !l.nonspecular,
-        |dir, w| {
-            let inputs = triples(dir, n)
-                .zip(triples(&normals, n))
-                .zip(triples(&views, n));
-            for (w, ((d, nn), v)) in w.iter_mut().zip(inputs) {
-                // A light behind the surface adds nothing.
-                let c = half_cosine(d, nn, v);
-                *w = if dot(d, nn) > 0.0 { c } else { 0.0 };
-            }
-            match whole {
-                Some(k) => power_by_squaring(w, k),
-                None => {
-                    for (w, r) in w.iter_mut().zip(&rough) {
-                        *w = pow01(*w, exponent(*r));
-                    }
-                }
-            }
-        },
+        |dir, w| specular_weights(dir, (&normals, &views), (&rough, whole), n, w),
     );
     ex.recycle(normals);
     ex.recycle(views);
     ex.recycle(rough);
+}
+
+crate::simd::dispatched! {
+    /// The highlight at each point from one light: `max(0, N·H)` raised to the exponent of
+    /// the roughness, its whole-number form when it has one.
+    fn specular_weights(
+        dir: &[f32],
+        surface: (&[f32], &[f32]),
+        roughness: (&[f32], Option<u32>),
+        n: usize,
+        w: &mut [f32],
+    ) {
+        let ((normals, views), (rough, whole)) = (surface, roughness);
+        let inputs = triples(dir, n)
+            .zip(triples(normals, n))
+            .zip(triples(views, n));
+        for (w, ((d, nn), v)) in w.iter_mut().zip(inputs) {
+            // A light behind the surface adds nothing.
+            let c = half_cosine(d, nn, v);
+            *w = if dot(d, nn) > 0.0 { c } else { 0.0 };
+        }
+        match whole {
+            Some(k) => power_by_squaring(w, k),
+            None => {
+                for (w, r) in w.iter_mut().zip(rough) {
+                    *w = pow01(*w, exponent(*r));
+                }
+            }
+        }
+    }
 }
 
 pub fn specularbrdf(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
@@ -279,7 +312,8 @@ pub fn phong(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
 /// light shaders again (after a shader moved `P` or `N`).
 pub fn clearlighting(ex: &mut Exec<'_>, _: u32, _: Option<Reg>, _: &[Reg]) {
     ex.lights = None;
-    ex.light_dirs.clear();
+    let dirs = std::mem::take(&mut ex.light_dirs);
+    ex.spare.extend(dirs);
 }
 
 #[cfg(test)]

@@ -100,7 +100,7 @@ fn noise_of_point(ex: &mut Exec<'_>, d: Reg, p: Reg) {
             let lanes = ex.mask.select(dl.varying);
             let one = |i: usize| [n::noise3([x.at(i), y.at(i), z.at(i)], ch as u32)];
             #[cfg(target_arch = "x86_64")]
-            if let (Lanes::All(count), true) = (&lanes, avx2::available()) {
+            if let (Lanes::All(count), true) = (&lanes, crate::simd::avx2()) {
                 let eights = count / avx2::LANES * avx2::LANES;
                 for first in (0..eights).step_by(avx2::LANES) {
                     let gather = |p: &Plane<'_>| std::array::from_fn(|k| p.at(first + k));
