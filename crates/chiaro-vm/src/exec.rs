@@ -3,9 +3,12 @@
 //! and `break`, `continue` and `return` take points out of the mask until the block they
 //! leave ends (a stack of frames says which block gets them back).
 
+use std::borrow::Cow;
+
 use chiaro_bytecode::{Inst, Reg};
 use chiaro_math::Matrix4;
 
+use crate::buffers;
 use crate::data::{Layout, Src, Strings};
 use crate::grid::Grid;
 use crate::lanes::Mask;
@@ -94,7 +97,7 @@ pub(crate) struct Exec<'r> {
     /// Spaces the run knows itself: `"shader"`, `"object"`.
     pub spaces: &'r [(String, Matrix4)],
     /// Globals the caller gave that the shader does not use (lights still need `P`, `N`).
-    pub inputs: &'r [(&'static str, Vec<f32>)],
+    pub inputs: &'r [(&'static str, Cow<'r, [f32]>)],
     pub rng: u64,
     /// The identity of the grid's first point, for `random()`.
     pub point_id: u64,
@@ -115,8 +118,6 @@ pub(crate) struct Exec<'r> {
     /// Turns a loop may take before it is stopped (and reported), so a shader that never
     /// leaves a loop cannot hang a render.
     pub loop_limit: u64,
-    /// Buffers freed by writes, reused for the copies `take` makes.
-    pub spare: Vec<Vec<f32>>,
 }
 
 impl<'r> Exec<'r> {
@@ -138,10 +139,7 @@ impl<'r> Exec<'r> {
     pub fn take(&mut self, dst: Reg, reads: &[Reg]) -> Vec<f32> {
         let d = dst.0 as usize;
         if reads.contains(&dst) {
-            let mut copy = self.spare.pop().unwrap_or_default();
-            copy.clear();
-            copy.extend_from_slice(&self.regs[d]);
-            copy
+            buffers::copy(&self.regs[d])
         } else {
             std::mem::take(&mut self.regs[d])
         }
@@ -149,29 +147,9 @@ impl<'r> Exec<'r> {
 
     /// Puts a buffer from `take` back; the one it replaces is kept for the next copy.
     pub fn put(&mut self, dst: Reg, buffer: Vec<f32>) {
-        let old = std::mem::replace(&mut self.regs[dst.0 as usize], buffer);
-        if old.capacity() > 0 {
-            self.spare.push(old);
-        }
+        buffers::give(std::mem::replace(&mut self.regs[dst.0 as usize], buffer));
         if let Some(w) = self.written.as_mut() {
             w[dst.0 as usize] = true;
-        }
-    }
-
-    /// A buffer of `len` values freed before, for working planes a built-in writes whole
-    /// before it reads them: allocated afresh at every call, they were much of the time a
-    /// lit grid spent in `malloc`, and zeroing them a twentieth of its time in `memset`.
-    /// What they hold is whatever their last use left.
-    pub fn scratch(&mut self, len: usize) -> Vec<f32> {
-        let mut v = self.spare.pop().unwrap_or_default();
-        v.resize(len, 0.0);
-        v
-    }
-
-    /// Gives a working buffer back for the next `scratch` or `take`.
-    pub fn recycle(&mut self, v: Vec<f32>) {
-        if v.capacity() > 0 {
-            self.spare.push(v);
         }
     }
 
@@ -534,7 +512,7 @@ impl<'r> Exec<'r> {
 pub(crate) fn global_source<'a>(
     shader: &Shader,
     regs: &'a [Vec<f32>],
-    inputs: &'a [(&'static str, Vec<f32>)],
+    inputs: &'a [(&'static str, Cow<'a, [f32]>)],
     n: usize,
     name: &str,
 ) -> Option<Src<'a>> {

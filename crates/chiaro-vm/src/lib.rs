@@ -23,6 +23,7 @@ macro_rules! reading {
     };
 }
 
+mod buffers;
 mod builtins;
 mod data;
 mod exec;

@@ -7,6 +7,7 @@ use std::borrow::Cow;
 
 use chiaro_bytecode::{LightLoop, Reg};
 
+use crate::buffers;
 use crate::exec::{global_source, Exec, Frame, LightSelect};
 use crate::math::{dot, normalize, V3};
 use crate::services::{Emission, LightQuery};
@@ -49,7 +50,7 @@ impl Exec<'_> {
         drop((p, normals));
         let mut dirs = std::mem::take(&mut self.light_dirs);
         for l in &lights {
-            let mut d = self.scratch(3 * n);
+            let mut d = buffers::take(3 * n);
             if l.l.len() >= 3 * n {
                 crate::math::normalize_planes(&l.l, n, -1.0, &mut d);
             } else {
@@ -82,7 +83,7 @@ impl Exec<'_> {
             Some((r, l)) if l.varying && planes.len() == 3 * self.n => self.put(r, planes),
             _ => {
                 self.set_triple_global(name, &planes);
-                self.spare.push(planes);
+                buffers::give(planes);
             }
         }
     }
@@ -117,7 +118,7 @@ impl Exec<'_> {
             }
             LightLoop::Illuminate | LightLoop::Solar => {
                 let n = self.n;
-                let mut l = self.spare.pop().unwrap_or_default();
+                let mut l = buffers::empty();
                 l.clear();
                 if kind == LightLoop::Illuminate {
                     match self.global_src("Ps") {
@@ -210,7 +211,7 @@ impl Exec<'_> {
                 self.light = None;
                 return end_at as usize + 1;
             };
-            let mut to_light = self.spare.pop().unwrap_or_default();
+            let mut to_light = buffers::empty();
             to_light.clear();
             to_light.extend(lights[j].l.iter().map(|x| -x));
             let lit = &lights[j].lit;
@@ -236,7 +237,7 @@ impl Exec<'_> {
                 });
             }
             if mask.is_empty() {
-                self.spare.push(to_light);
+                buffers::give(to_light);
                 continue;
             }
             self.mask = mask;

@@ -32,15 +32,7 @@ pub struct Shader {
     pub(crate) param_names: Vec<Arc<str>>,
     /// Register files of finished runs, reused by the next (a grid's worth of buffers
     /// allocated once, not once per grid).
-    pub(crate) pool: Mutex<Vec<Registers>>,
-}
-
-/// A finished run's buffers: its register file, and the working buffers its built-ins
-/// freed (a light's run on a small grid spent a tenth of its time allocating these anew).
-#[derive(Debug, Default)]
-pub(crate) struct Registers {
-    pub regs: Vec<Vec<f32>>,
-    pub spare: Vec<Vec<f32>>,
+    pub(crate) pool: Mutex<Vec<Vec<Vec<f32>>>>,
 }
 
 /// Which registers are written, everywhere the mask allows, before anything reads them:
@@ -265,14 +257,11 @@ impl Shader {
     /// A register file for `n` points with the constants set, and whether it is a finished
     /// run's, holding what that run left (`zero_stale` clears what this run could read of
     /// it). A fresh one is all zeros but the constants.
-    pub(crate) fn registers(&self, n: usize) -> (Registers, bool) {
+    pub(crate) fn registers(&self, n: usize) -> (Vec<Vec<f32>>, bool) {
         let reused = self.pool.lock().ok().and_then(|mut p| p.pop());
         let stale = reused.is_some();
-        let mut file = reused.unwrap_or_else(|| Registers {
-            regs: vec![Vec::new(); self.layouts.len()],
-            spare: Vec::new(),
-        });
-        for (r, l) in file.regs.iter_mut().zip(&self.layouts) {
+        let mut regs = reused.unwrap_or_else(|| vec![Vec::new(); self.layouts.len()]);
+        for (r, l) in regs.iter_mut().zip(&self.layouts) {
             let len = l.floats(n);
             if r.len() != len {
                 r.clear();
@@ -283,10 +272,10 @@ impl Shader {
             let l = &self.layouts[*r];
             let plane = l.plane(n);
             for (k, x) in v.iter().enumerate() {
-                file.regs[*r][k * plane..(k + 1) * plane].fill(*x);
+                regs[*r][k * plane..(k + 1) * plane].fill(*x);
             }
         }
-        (file, stale)
+        (regs, stale)
     }
 
     /// Zeros what a reused register file holds from its last run where this run could
@@ -302,11 +291,11 @@ impl Shader {
         }
     }
 
-    /// Takes back a register file and working buffers for the next run.
-    pub(crate) fn recycle(&self, file: Registers) {
+    /// Takes back a register file for the next run.
+    pub(crate) fn recycle(&self, regs: Vec<Vec<f32>>) {
         if let Ok(mut p) = self.pool.lock() {
             if p.len() < 64 {
-                p.push(file);
+                p.push(regs);
             }
         }
     }

@@ -67,10 +67,12 @@ impl Exec<'_> {
                         0.0
                     }
                 });
-            } else if sl.width() == 1 {
-                per_component(&mut out, plane, dl.width(), lanes, |_, i| s.at(0, i));
             } else {
-                per_component(&mut out, plane, dl.width(), lanes, |k, i| s.at(k, i));
+                let one = sl.width() == 1;
+                for k in 0..dl.width() {
+                    let from = s.plane(if one { 0 } else { k });
+                    map_plane(&mut out[k * plane..(k + 1) * plane], from, lanes, |x| x);
+                }
             }
         }
         self.put(dst, out);
@@ -85,7 +87,10 @@ impl Exec<'_> {
             let lanes = self.mask.select(dl.varying);
             match op {
                 UnaryOp::Neg => {
-                    per_component(&mut out, plane, dl.width(), lanes, |k, i| -s.at(k, i))
+                    for k in 0..dl.width() {
+                        let o = &mut out[k * plane..(k + 1) * plane];
+                        map_plane(o, s.plane(k), lanes, |x| -x);
+                    }
                 }
                 UnaryOp::Not => fill::<1>(&mut out, plane, lanes, |i| {
                     [f32::from(u8::from(s.at(0, i) == 0.0))]
@@ -190,18 +195,12 @@ impl Exec<'_> {
                         [f32::from(u8::from(same == (op == Eq)))]
                     })
                 }
-                Lt | Le | Gt | Ge | And | Or => fill::<1>(o, plane, lanes, |i| {
-                    let (p, q) = (x.at(0, i), y.at(0, i));
-                    let r = match op {
-                        Lt => p < q,
-                        Le => p <= q,
-                        Gt => p > q,
-                        Ge => p >= q,
-                        And => p != 0.0 && q != 0.0,
-                        _ => p != 0.0 || q != 0.0,
-                    };
-                    [f32::from(u8::from(r))]
-                }),
+                Lt | Le | Gt | Ge | And | Or => {
+                    let n = plane;
+                    reading!(x, 1, n, |a| reading!(y, 1, n, |b| compare_loop(
+                        op, o, plane, lanes, a, b
+                    )))
+                }
             }
         }
         self.put(dst, out);
@@ -214,10 +213,12 @@ impl Exec<'_> {
         let dl = self.layout(dst);
         let mut out = self.take(dst, parts);
         {
-            let srcs: Vec<Src<'_>> = parts.iter().map(|p| self.src(*p)).collect();
             let plane = dl.plane(self.n);
             let lanes = self.mask.select(dl.varying);
-            per_component(&mut out, plane, srcs.len(), lanes, |k, i| srcs[k].at(0, i));
+            for (k, p) in parts.iter().enumerate() {
+                let from = self.src(*p).plane(0);
+                map_plane(&mut out[k * plane..(k + 1) * plane], from, lanes, |x| x);
+            }
         }
         self.put(dst, out);
     }
@@ -320,6 +321,36 @@ fn dot_loop(o: &mut [f32], plane: usize, lanes: Lanes<'_>, a: impl Read<3>, b: i
     })
 }
 
+/// `a < b` and the other comparisons (1 or 0) over the grid, as `dot_loop`: one loop per
+/// operator, so none tests the operator at every point (a varying loop counter's test
+/// was an eighth of `fbm`'s shading).
+#[inline(never)]
+fn compare_loop(
+    op: BinaryOp,
+    o: &mut [f32],
+    plane: usize,
+    lanes: Lanes<'_>,
+    a: impl Read<1>,
+    b: impl Read<1>,
+) {
+    let (a, b) = (|i| a.read(i)[0], |i| b.read(i)[0]);
+    let out = (o, plane, lanes);
+    match op {
+        BinaryOp::Lt => truth(out, |i| a(i) < b(i)),
+        BinaryOp::Le => truth(out, |i| a(i) <= b(i)),
+        BinaryOp::Gt => truth(out, |i| a(i) > b(i)),
+        BinaryOp::Ge => truth(out, |i| a(i) >= b(i)),
+        BinaryOp::And => truth(out, |i| a(i) != 0.0 && b(i) != 0.0),
+        _ => truth(out, |i| a(i) != 0.0 || b(i) != 0.0),
+    }
+}
+
+/// Writes 1 where `test` holds and 0 where not.
+#[inline(always)]
+fn truth((o, plane, lanes): (&mut [f32], usize, Lanes<'_>), test: impl Fn(usize) -> bool) {
+    fill::<1>(o, plane, lanes, |i| [f32::from(u8::from(test(i)))]);
+}
+
 /// `a × b` over the grid, as `dot_loop`.
 #[inline(never)]
 fn cross_loop(o: &mut [f32], plane: usize, lanes: Lanes<'_>, a: impl Read<3>, b: impl Read<3>) {
@@ -336,6 +367,28 @@ fn cross_loop(o: &mut [f32], plane: usize, lanes: Lanes<'_>, a: impl Read<3>, b:
 /// Sets every component of the selected points to `value`.
 pub(crate) fn fill_value(out: &mut [f32], layout: Layout, n: usize, lanes: Lanes<'_>, value: f32) {
     per_component(out, layout.plane(n), layout.width(), lanes, |_, _| value);
+}
+
+crate::simd::dispatched! {
+    /// `out = f(a)` for one component (a plane of `out`) at the selected points: a copy
+    /// or a negation, looped as `arithmetic` is.
+    fn map_plane(out: &mut [f32], a: Plane<'_>, lanes: Lanes<'_>, f: impl Fn(f32) -> f32) {
+        match (a, lanes) {
+            (Plane::Varying(a), Lanes::All(n)) => {
+                for (o, a) in out[..n].iter_mut().zip(&a[..n]) {
+                    *o = f(*a);
+                }
+            }
+            (Plane::Uniform(a), Lanes::All(n)) => out[..n].fill(f(a)),
+            (a, Lanes::Some(on)) => {
+                for (i, (o, on)) in out.iter_mut().zip(on).enumerate() {
+                    if *on {
+                        *o = f(a.at(i));
+                    }
+                }
+            }
+        }
+    }
 }
 
 crate::simd::dispatched! {

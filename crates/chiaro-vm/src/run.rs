@@ -2,16 +2,18 @@
 //! defaults and then the body, and read what it wrote. An `Instance` is a shader with the
 //! parameter values a scene gave it, as `Surface "plastic" "Kd" [0.8]` makes one.
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use chiaro_bytecode::{Base, Reg};
 use chiaro_math::Matrix4;
 
+use crate::buffers;
 use crate::data::{broadcast, Layout, Strings};
 use crate::exec::Exec;
 use crate::grid::Grid;
 use crate::lanes::Mask;
-use crate::load::{Registers, Shader};
+use crate::load::Shader;
 use crate::report::{Report, Site};
 use crate::services::{Answer, Emission, LightParam, LightQuery, LightSample, RendererServices};
 use chiaro_diag::closest;
@@ -35,15 +37,13 @@ pub struct Run<'s> {
     shader: &'s Shader,
     n: usize,
     regs: Vec<Vec<f32>>,
-    /// Working buffers for the built-ins, kept from run to run.
-    spare: Vec<Vec<f32>>,
     /// The register file is a finished run's, not yet cleared of what it left.
     stale: bool,
     strings: Strings,
     /// Parameter values from the scene, applied after the defaults are computed.
     params: Vec<(Reg, Vec<f32>)>,
     /// Globals given that the shader does not use.
-    inputs: Vec<(&'static str, Vec<f32>)>,
+    inputs: Vec<(&'static str, Cow<'s, [f32]>)>,
     given: Vec<Reg>,
     spaces: Vec<(String, Matrix4)>,
     seed: u64,
@@ -60,12 +60,11 @@ pub struct Run<'s> {
 impl<'s> Run<'s> {
     /// A run of `shader` over `n` points, every register zero but the constants.
     pub fn new(shader: &'s Shader, n: usize) -> Run<'s> {
-        let (file, stale) = shader.registers(n);
+        let (regs, stale) = shader.registers(n);
         Run {
             shader,
             n,
-            regs: file.regs,
-            spare: file.spare,
+            regs,
             stale,
             strings: Strings::new(Arc::clone(&shader.strings)),
             params: Vec::new(),
@@ -88,9 +87,14 @@ impl<'s> Run<'s> {
 
     /// The register contents `input` gives for a register laid out as `l`.
     fn contents(&mut self, name: &str, l: &Layout, input: Input<'_>) -> Result<Vec<f32>, String> {
-        let mut out = Vec::new();
-        self.fill(name, l, input, &mut out)?;
-        Ok(out)
+        let mut out = buffers::empty();
+        match self.fill(name, l, input, &mut out) {
+            Ok(()) => Ok(out),
+            Err(e) => {
+                buffers::give(out);
+                Err(e)
+            }
+        }
     }
 
     /// Writes what `input` gives for a register laid out as `l` into `out`.
@@ -157,6 +161,26 @@ impl<'s> Run<'s> {
     /// Sets a global (`P`, `N`, `Cs`...). One the shader does not use is kept for the
     /// lights (which need the surface's `P` and `N`) and for `faceforward`'s `Ng`.
     pub fn set_global(&mut self, name: &str, input: Input<'_>) -> Result<(), String> {
+        self.global(name, input, None)
+    }
+
+    /// `set_global` for values that outlive the run: one the shader does not use is
+    /// kept where it is rather than copied (a light's `Ps` and `N`, three planes each,
+    /// copied into every light's run of every grid).
+    pub fn lend_global(&mut self, name: &str, input: Input<'s>) -> Result<(), String> {
+        let lent = match input {
+            Input::Uniform(v) | Input::Varying(v) => Some(v),
+            Input::Strings(_) => None,
+        };
+        self.global(name, input, lent)
+    }
+
+    fn global(
+        &mut self,
+        name: &str,
+        input: Input<'_>,
+        lent: Option<&'s [f32]>,
+    ) -> Result<(), String> {
         match self.shader.global(name) {
             Some((r, l)) => {
                 let mut buffer = std::mem::take(&mut self.regs[r.0 as usize]);
@@ -181,7 +205,11 @@ impl<'s> Run<'s> {
                     array: false,
                     varying: matches!(input, Input::Varying(_)),
                 };
-                let v = self.contents(name, &l, input)?;
+                let v = match lent {
+                    // What `contents` would copy: the values as given, when they fit.
+                    Some(v) if v.len() == l.floats(self.n) => Cow::Borrowed(v),
+                    _ => Cow::Owned(self.contents(name, &l, input)?),
+                };
                 self.inputs.retain(|(n, _)| *n != name);
                 self.inputs.push((name, v));
             }
@@ -272,7 +300,6 @@ impl<'s> Run<'s> {
             written,
             unanswered: Vec::new(),
             frames: Vec::new(),
-            spare: std::mem::take(&mut self.spare),
             loop_limit: self.loop_limit,
         };
         exec.run(true);
@@ -291,9 +318,10 @@ impl<'s> Run<'s> {
 
         exec.run(false);
         check_outputs(&mut exec);
-        let dirs = std::mem::take(&mut exec.light_dirs);
-        exec.spare.extend(dirs);
-        self.spare = std::mem::take(&mut exec.spare);
+        exec.light_dirs.drain(..).for_each(buffers::give);
+        for l in exec.lights.take().unwrap_or_default() {
+            [l.l, l.cl, l.ol].into_iter().for_each(buffers::give);
+        }
         self.emitted_l = exec.emitted_l.take();
         self.lit = exec.emitted.take().map(|m| m.lanes().to_vec());
     }
@@ -312,16 +340,33 @@ impl<'s> Run<'s> {
         self.strings.text(value)
     }
 
-    /// What a light shader left for the surfaces it lights, after `execute`.
-    pub fn light_sample(&self) -> LightSample {
+    /// What a light shader left for the surfaces it lights, after `execute`. A varying
+    /// `L`, `Cl` or `Ol` is handed over as it is, not copied (the run's register gets a
+    /// spare buffer in its place, as a finished run's registers hold what they held).
+    pub fn into_light_sample(mut self) -> LightSample {
         let n = self.n;
-        let triple = |name: &str| -> Vec<f32> {
-            match self.get(name) {
-                Some((l, v)) if l.varying => v.to_vec(),
-                Some((l, v)) => broadcast(&Layout { varying: true, ..l }, n, v),
-                None => vec![0.0; 3 * n],
+        let mut triple = |name: &str| -> Vec<f32> {
+            match self.shader.global(name) {
+                Some((r, l)) if l.varying && self.regs[r.0 as usize].len() == 3 * n => {
+                    std::mem::replace(&mut self.regs[r.0 as usize], buffers::take(3 * n))
+                }
+                Some((r, l)) => {
+                    broadcast(&Layout { varying: true, ..l }, n, &self.regs[r.0 as usize])
+                }
+                None => buffers::zeros(3 * n),
             }
         };
+        // The `L` of `illuminate` or `solar`, for a light that never names `L` itself.
+        let l = match (self.emitted_l.take(), self.shader.global("L")) {
+            (Some(emitted), None) => emitted,
+            (emitted, _) => {
+                if let Some(e) = emitted {
+                    buffers::give(e);
+                }
+                triple("L")
+            }
+        };
+        let (cl, ol) = (triple("Cl"), triple("Ol"));
         let flag = |name: &str| {
             self.get(name)
                 .is_some_and(|(l, v)| l.base == Base::Float && v[0] != 0.0)
@@ -352,15 +397,11 @@ impl<'s> Run<'s> {
                 }
             })
             .collect();
-        let l = match (self.shader.global("L"), &self.emitted_l) {
-            (None, Some(l)) => l.clone(),
-            _ => triple("L"),
-        };
         LightSample {
             emission: self.shader.emission(),
             l,
-            cl: triple("Cl"),
-            ol: triple("Ol"),
+            cl,
+            ol,
             lit: match self.shader.emission() {
                 Emission::Ambient => Vec::new(),
                 _ => self.lit.clone().unwrap_or_else(|| vec![false; n]),
@@ -375,12 +416,17 @@ impl<'s> Run<'s> {
 
 impl Drop for Run<'_> {
     fn drop(&mut self) {
-        // As many working buffers as a lit grid's built-ins hold at once, and no more.
-        self.spare.truncate(16);
-        self.shader.recycle(Registers {
-            regs: std::mem::take(&mut self.regs),
-            spare: std::mem::take(&mut self.spare),
-        });
+        self.shader.recycle(std::mem::take(&mut self.regs));
+        if let Some(l) = self.emitted_l.take() {
+            buffers::give(l);
+        }
+        let given = self.params.drain(..).map(|(_, v)| v);
+        given
+            .chain(self.inputs.drain(..).filter_map(|(_, v)| match v {
+                Cow::Owned(v) => Some(v),
+                Cow::Borrowed(_) => None,
+            }))
+            .for_each(buffers::give);
     }
 }
 
@@ -482,12 +528,12 @@ impl Instance {
                 let o = m.transform_point(chiaro_math::Point3::new(0.0, 0.0, 0.0));
                 [o.x, o.y, o.z]
             });
-        let _ = run.set_global("Ps", Input::Varying(query.p));
+        let _ = run.lend_global("Ps", Input::Varying(query.p));
         // The eye is at the origin of current space: `I` runs from it to `Ps`.
-        let _ = run.set_global("I", Input::Varying(query.p));
+        let _ = run.lend_global("I", Input::Varying(query.p));
         let _ = run.set_global("P", Input::Uniform(&origin));
-        let _ = run.set_global("N", Input::Varying(query.n));
+        let _ = run.lend_global("N", Input::Varying(query.n));
         run.execute(query.grid, services, report, None);
-        run.light_sample()
+        run.into_light_sample()
     }
 }

@@ -102,9 +102,9 @@ impl Synthetic {
 
     /// Gives a run every global of the grid (and `E` at the origin); a global the shader
     /// does not declare is kept for the lights.
-    pub fn apply(&self, run: &mut Run<'_>) {
+    pub fn apply<'a>(&'a self, run: &mut Run<'a>) {
         for (name, values) in &self.globals {
-            let _ = run.set_global(name, Input::Varying(values));
+            let _ = run.lend_global(name, Input::Varying(values));
         }
         let _ = run.set_global("E", Input::Uniform(&[0.0, 0.0, 0.0]));
     }

@@ -10,7 +10,7 @@ use chiaro_vm::{Answer, Report, Run, Shader};
 use common::shader;
 
 /// Runs `sh` on a synthetic grid and returns the run (for its outputs) and its report.
-fn on_grid<'s>(sh: &'s Shader, grid: &Synthetic, stage: &mut Stage) -> (Run<'s>, Report) {
+fn on_grid<'s>(sh: &'s Shader, grid: &'s Synthetic, stage: &mut Stage) -> (Run<'s>, Report) {
     let mut run = Run::new(sh, grid.grid.len());
     grid.apply(&mut run);
     let mut report = Report::new();

@@ -264,14 +264,14 @@ fn transform_call(ex: &mut Exec<'_>, dst: Option<Reg>, args: &[Reg], kind: Kind)
     let dl = ex.layout(d);
     let mut out = ex.take(d, &[value]);
     {
-        let v = ex.src(value);
-        fill::<3>(&mut out, dl.plane(ex.n), ex.mask.select(dl.varying), |i| {
-            let x: V3 = v.get(i);
-            match kind {
-                Kind::Point => transform_point(&m, x),
-                Kind::Vector => transform_vector(&m, x),
-                Kind::Normal => transform_normal(&inverse, x),
-            }
+        let (v, n) = (ex.src(value), ex.n);
+        let (plane, lanes) = (dl.plane(n), ex.mask.select(dl.varying));
+        let o = &mut out;
+        // One loop per kind: testing the kind at every point kept the loop from vectorising.
+        reading!(v, 3, n, |x| match kind {
+            Kind::Point => fill::<3>(o, plane, lanes, |i| transform_point(&m, x.read(i))),
+            Kind::Vector => fill::<3>(o, plane, lanes, |i| transform_vector(&m, x.read(i))),
+            Kind::Normal => fill::<3>(o, plane, lanes, |i| transform_normal(&inverse, x.read(i))),
         });
     }
     ex.put(d, out);

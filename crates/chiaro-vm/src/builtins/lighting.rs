@@ -6,6 +6,7 @@
 
 use chiaro_bytecode::Reg;
 
+use crate::buffers;
 use crate::exec::Exec;
 use crate::lanes::Lanes;
 use crate::math::{dot, normalize, pow01, V3};
@@ -23,7 +24,7 @@ fn points(lanes: Lanes<'_>) -> impl Iterator<Item = usize> + '_ {
 /// A triple argument at every point, normalized, in planes (a uniform one repeated).
 fn unit_planes(ex: &mut Exec<'_>, r: Reg) -> Vec<f32> {
     let n = ex.n;
-    let mut out = ex.scratch(3 * n);
+    let mut out = buffers::take(3 * n);
     crate::math::normalize_planes(&ex.src(r).triple_planes(n), n, 1.0, &mut out);
     out
 }
@@ -43,7 +44,7 @@ fn sum(
     let dl = ex.layout(d);
     let n = ex.n;
     let mut out = ex.take(d, args);
-    let mut w = ex.scratch(n);
+    let mut w = buffers::take(n);
     {
         let plane = dl.plane(n);
         let lanes = ex.mask.select(dl.varying);
@@ -73,7 +74,7 @@ fn sum(
             }
         }
     }
-    ex.recycle(w);
+    buffers::give(w);
     ex.put(d, out);
 }
 
@@ -120,7 +121,7 @@ pub fn diffuse(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
         |l| lit(l) && !l.nondiffuse,
         |dir, w| diffuse_weights(dir, &normals, n, w),
     );
-    ex.recycle(normals);
+    buffers::give(normals);
 }
 
 crate::simd::dispatched! {
@@ -160,7 +161,7 @@ fn exponent(roughness: f32) -> f32 {
 
 /// One value per point of a float argument (a uniform one repeated).
 fn per_point(ex: &mut Exec<'_>, r: Reg) -> Vec<f32> {
-    let mut out = ex.scratch(ex.n);
+    let mut out = buffers::take(ex.n);
     let s = ex.src(r);
     for (i, x) in out.iter_mut().enumerate() {
         *x = s.at(0, i);
@@ -212,9 +213,9 @@ pub fn specular(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
         |l| lit(l) && !l.nonspecular,
         |dir, w| specular_weights(dir, (&normals, &views), (&rough, whole), n, w),
     );
-    ex.recycle(normals);
-    ex.recycle(views);
-    ex.recycle(rough);
+    buffers::give(normals);
+    buffers::give(views);
+    buffers::give(rough);
 }
 
 crate::simd::dispatched! {
@@ -303,17 +304,16 @@ pub fn phong(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
             }
         },
     );
-    ex.recycle(normals);
-    ex.recycle(views);
-    ex.recycle(size);
+    buffers::give(normals);
+    buffers::give(views);
+    buffers::give(size);
 }
 
 /// `clearlighting()` (Pixie): forgets the grid's lights, so the next lighting call runs the
 /// light shaders again (after a shader moved `P` or `N`).
 pub fn clearlighting(ex: &mut Exec<'_>, _: u32, _: Option<Reg>, _: &[Reg]) {
     ex.lights = None;
-    let dirs = std::mem::take(&mut ex.light_dirs);
-    ex.spare.extend(dirs);
+    ex.light_dirs.drain(..).for_each(buffers::give);
 }
 
 #[cfg(test)]

@@ -1,0 +1,76 @@
+//! The float buffers runs on this thread have freed, for the next to fill: working planes
+//! of built-ins, copies of registers, parameters and globals given, and the planes a
+//! light hands its surface. A grid's buffers pass from shader to shader (a light's `L`
+//! ends in the surface's run), so the spares are the thread's rather than a shader's.
+//! Allocated afresh, the 3-plane buffers alone were a dozen trips through `malloc` and
+//! `free` per lit grid (too big for their fast path), a fifth of the instructions of a
+//! small grid's shading.
+
+use std::cell::RefCell;
+
+/// Spares kept per thread: more than a lit grid frees at once, few enough that a
+/// thread never holds more than a few grids' worth.
+const KEPT: usize = 48;
+
+thread_local! {
+    static SPARE: RefCell<Vec<Vec<f32>>> = const { RefCell::new(Vec::new()) };
+}
+
+/// An empty buffer, with the room of one freed before where there is one.
+pub fn empty() -> Vec<f32> {
+    let mut v = SPARE.with(|s| s.borrow_mut().pop()).unwrap_or_default();
+    v.clear();
+    v
+}
+
+/// A buffer of `len` values for a caller that writes them all before it reads any: what
+/// they hold is whatever their last use left.
+pub fn take(len: usize) -> Vec<f32> {
+    let mut v = SPARE.with(|s| s.borrow_mut().pop()).unwrap_or_default();
+    v.resize(len, 0.0);
+    v
+}
+
+/// `len` zeros.
+pub fn zeros(len: usize) -> Vec<f32> {
+    let mut v = empty();
+    v.resize(len, 0.0);
+    v
+}
+
+/// A copy of `values`.
+pub fn copy(values: &[f32]) -> Vec<f32> {
+    let mut v = empty();
+    v.extend_from_slice(values);
+    v
+}
+
+/// Gives a buffer back for the next `empty` or `take` on this thread.
+pub fn give(v: Vec<f32>) {
+    if v.capacity() == 0 {
+        return;
+    }
+    SPARE.with(|s| {
+        let mut s = s.borrow_mut();
+        if s.len() < KEPT {
+            s.push(v);
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_buffer_given_back_is_handed_out_again() {
+        let v = copy(&[1.0, 2.0, 3.0]);
+        let at = v.as_ptr();
+        give(v);
+        let w = take(2);
+        assert_eq!((w.as_ptr(), w.len()), (at, 2));
+        give(w);
+        assert!(empty().is_empty());
+        assert_eq!(zeros(4), vec![0.0; 4]);
+    }
+}
