@@ -112,6 +112,10 @@ pub(crate) struct Exec<'r> {
     pub pc: u32,
     /// Per register, whether it was written yet (the debug mode for uninitialised reads).
     pub written: Option<Vec<bool>>,
+    /// Per register, whether it still holds a previous run's values, to be zeroed at its
+    /// first write if that leaves points off (`Shader::zero_stale`), or once code is
+    /// skipped; empty for a fresh register file.
+    pub fresh: Vec<bool>,
     /// Functions already warned about as unanswered, by import (empty until the first).
     pub unanswered: Vec<bool>,
     pub frames: Vec<Frame>,
@@ -138,6 +142,12 @@ impl<'r> Exec<'r> {
     /// writer also reads, and a copy stays behind when the target is one of them.
     pub fn take(&mut self, dst: Reg, reads: &[Reg]) -> Vec<f32> {
         let d = dst.0 as usize;
+        if self.fresh.get(d).is_some_and(|f| *f) {
+            self.fresh[d] = false;
+            if !self.mask.is_full() {
+                self.regs[d].fill(0.0);
+            }
+        }
         if reads.contains(&dst) {
             buffers::copy(&self.regs[d])
         } else {
@@ -147,6 +157,9 @@ impl<'r> Exec<'r> {
 
     /// Puts a buffer from `take` back; the one it replaces is kept for the next copy.
     pub fn put(&mut self, dst: Reg, buffer: Vec<f32>) {
+        if let Some(f) = self.fresh.get_mut(dst.0 as usize) {
+            *f = false;
+        }
         buffers::give(std::mem::replace(&mut self.regs[dst.0 as usize], buffer));
         if let Some(w) = self.written.as_mut() {
             w[dst.0 as usize] = true;
@@ -198,6 +211,8 @@ impl<'r> Exec<'r> {
             (&shader.program.code, &shader.code_next)
         };
         let mut pc = 0usize;
+        // Where this part starts in the places `written_first` counts.
+        let first_pc = if init { 0 } else { shader.program.init.len() };
         if self.mask.is_empty() {
             return;
         }
@@ -300,11 +315,33 @@ impl<'r> Exec<'r> {
                     pc + 1
                 }
             };
+            if pc > self.pc as usize + 1 {
+                let from = first_pc + self.pc as usize;
+                self.settle_fresh(from..first_pc + pc);
+            }
             if self.mask.is_empty() && self.frames.is_empty() {
                 break;
             }
         }
         self.frames.clear();
+        if !init {
+            self.settle_fresh(0..usize::MAX);
+        }
+    }
+
+    /// Zeros the registers that still hold a previous run's values. Each is written before
+    /// it is read, but once code is skipped (a block no point entered, points that
+    /// returned) one may be read before anything wrote it, as it may be after the run.
+    /// `skipped` holds the places (counted as `written_first` counts them) passed over.
+    fn settle_fresh(&mut self, skipped: std::ops::Range<usize>) {
+        let at = &self.shader.written_first;
+        let regs = self.regs.iter_mut().zip(at);
+        for (f, (r, at)) in self.fresh.iter_mut().zip(regs) {
+            if *f && at.is_some_and(|pc| skipped.contains(&(pc as usize))) {
+                *f = false;
+                r.fill(0.0);
+            }
+        }
     }
 
     /// The values of a register copied out, as a function of the point (for built-ins that

@@ -23,9 +23,10 @@ pub struct Shader {
     pub(crate) init_next: Vec<u32>,
     pub(crate) code_next: Vec<u32>,
     pub(crate) emission: Emission,
-    /// Per register, whether its first use is a write of every active point outside any
-    /// block: such a register need not be zeroed before a run over the whole grid.
-    pub(crate) written_first: Vec<bool>,
+    /// Per register, where a run first writes it whole, when it does before reading it:
+    /// only the others need zeros before a run starts, these at that write or when a
+    /// skip passes it (`zero_stale`).
+    pub(crate) written_first: Vec<Option<u32>>,
     /// Per register, whether it holds a constant.
     pub(crate) constant: Vec<bool>,
     /// The parameters' names, shared with the light samples that carry their values.
@@ -35,11 +36,13 @@ pub struct Shader {
     pub(crate) pool: Mutex<Vec<Vec<Vec<f32>>>>,
 }
 
-/// Which registers are written, everywhere the mask allows, before anything reads them:
-/// the first instruction touching them writes them whole, outside every block, in `init`
-/// (run over the whole grid) or `code`. Conservative: a write inside a block, a store to
-/// one element, or a call's output argument does not count.
-fn written_before_read(program: &Program) -> Vec<bool> {
+/// Where a run first writes each register whole before reading it (its place in `init`
+/// then `code`, counted on through both), `None` for the others: the first instruction
+/// touching it writes every active point (conservatively: a store to one element or a
+/// call's output argument does not count). What a reused register held is never read
+/// there, but where the mask leaves points off, or the write is skipped, so each is
+/// zeroed only then (`Exec::take`, `Exec::settle_fresh`).
+fn written_before_read(program: &Program) -> Vec<Option<u32>> {
     #[derive(Clone, Copy, PartialEq)]
     enum First {
         Untouched,
@@ -47,18 +50,31 @@ fn written_before_read(program: &Program) -> Vec<bool> {
         Read,
     }
     let mut first = vec![First::Untouched; program.registers.len()];
-    for code in [&program.init, &program.code] {
-        let mut depth = 0usize;
-        for inst in code {
-            for r in inst.reads() {
-                if let Some(f) = first
-                    .get_mut(r.0 as usize)
-                    .filter(|f| **f == First::Untouched)
-                {
-                    *f = First::Read;
-                }
+    let mut at = vec![None; program.registers.len()];
+    // `illuminate` and `solar` set the whole of `L` before their body runs.
+    let l = program
+        .globals
+        .iter()
+        .find(|g| g.name == "L")
+        .map(|g| g.reg);
+    for (pc, inst) in program.init.iter().chain(&program.code).enumerate() {
+        for r in inst.reads() {
+            if let Some(f) = first
+                .get_mut(r.0 as usize)
+                .filter(|f| **f == First::Untouched)
+            {
+                *f = First::Read;
             }
-            let whole = matches!(
+        }
+        let emits = matches!(
+            inst,
+            Inst::Light {
+                kind: LightLoop::Illuminate | LightLoop::Solar,
+                ..
+            }
+        );
+        let whole = emits
+            || matches!(
                 inst,
                 Inst::Move { .. }
                     | Inst::Unary { .. }
@@ -68,31 +84,21 @@ fn written_before_read(program: &Program) -> Vec<bool> {
                     | Inst::Channel { .. }
                     | Inst::Call { .. }
             );
-            if let Some(d) = inst.dst() {
-                if let Some(f) = first
-                    .get_mut(d.0 as usize)
-                    .filter(|f| **f == First::Untouched)
-                {
-                    *f = if whole && depth == 0 {
-                        First::Written
-                    } else {
-                        First::Read
-                    };
-                }
-            }
-            match inst {
-                Inst::If { .. }
-                | Inst::Loop { .. }
-                | Inst::Light { .. }
-                | Inst::Function { .. } => depth += 1,
-                Inst::EndIf | Inst::LoopEnd | Inst::LightEnd | Inst::FunctionEnd => {
-                    depth = depth.saturating_sub(1)
-                }
-                _ => {}
+        if let Some(d) = inst.dst().or(l.filter(|_| emits)) {
+            if let Some(f) = first
+                .get_mut(d.0 as usize)
+                .filter(|f| **f == First::Untouched)
+            {
+                *f = if whole { First::Written } else { First::Read };
+                at[d.0 as usize] = Some(pc as u32);
             }
         }
     }
-    first.into_iter().map(|f| f == First::Written).collect()
+    first
+        .into_iter()
+        .zip(at)
+        .map(|(f, at)| at.filter(|_| f == First::Written))
+        .collect()
 }
 
 /// The pc of each `Loop`'s own `LoopNext` (its `LoopEnd` when it has none).
@@ -279,16 +285,30 @@ impl Shader {
     }
 
     /// Zeros what a reused register file holds from its last run where this run could
-    /// read it: the registers read before they are written, and when `masked` (points left
-    /// off keep what a register holds) every register, but for the constants and those in
-    /// `given`, which the caller set whole. Zeroing the globals a caller sets anyway was a
-    /// twentieth of a lit grid's shading.
-    pub(crate) fn zero_stale(&self, regs: &mut [Vec<f32>], given: &[usize], masked: bool) {
+    /// read it, but for the constants and those in `given`, which the caller set whole:
+    /// every register when `masked` (points left off keep what a register holds), else
+    /// the uniform ones and those read before they are written. A varying register written
+    /// first is left to that write, which zeros it only where its mask leaves points off
+    /// (most run over every point): those are flagged in what this returns. Zeroing them
+    /// all, and the globals a caller sets anyway, was a twentieth of a lit grid's shading.
+    pub(crate) fn zero_stale(
+        &self,
+        regs: &mut [Vec<f32>],
+        given: &[Reg],
+        masked: bool,
+    ) -> Vec<bool> {
+        let mut fresh = vec![false; regs.len()];
         for (i, r) in regs.iter_mut().enumerate() {
-            if (masked || !self.written_first[i]) && !self.constant[i] && !given.contains(&i) {
+            if self.constant[i] || given.iter().any(|g| g.0 as usize == i) {
+                continue;
+            }
+            if !masked && self.written_first[i].is_some() && self.layouts[i].varying {
+                fresh[i] = true;
+            } else {
                 r.fill(0.0);
             }
         }
+        fresh
     }
 
     /// Takes back a register file for the next run.

@@ -266,12 +266,13 @@ impl<'s> Run<'s> {
             }
             w
         });
-        if self.stale {
+        let fresh = if self.stale {
             // Points left off keep what they hold, which must not be a previous run's.
             let masked = mask.is_some_and(|m| m.iter().any(|on| !on));
-            let given: Vec<usize> = self.given.iter().map(|r| r.0 as usize).collect();
-            shader.zero_stale(&mut self.regs, &given, masked);
-        }
+            shader.zero_stale(&mut self.regs, &self.given, masked)
+        } else {
+            Vec::new()
+        };
         // Run again, the registers hold this run's values.
         self.stale = true;
         let mut exec = Exec {
@@ -298,6 +299,7 @@ impl<'s> Run<'s> {
             in_init: true,
             pc: 0,
             written,
+            fresh,
             unanswered: Vec::new(),
             frames: Vec::new(),
             loop_limit: self.loop_limit,

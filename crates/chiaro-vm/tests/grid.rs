@@ -551,3 +551,75 @@ fn a_light_sees_the_surfaces_i_and_ps() {
         assert!(a[i].abs() < 1e-6 && (a[n + i] - 1.0).abs() < 1e-6, "at {i}");
     }
 }
+
+/// A register file is reused from grid to grid; one written before it is read is only
+/// zeroed when its first write leaves points off or is skipped, so neither may show what
+/// the last grid left in it.
+#[test]
+fn what_a_grid_leaves_in_a_block_written_register_never_shows_on_the_next() {
+    let sh = shader(
+        "surface t(float cut = -1, value = 2, skip = 0) {
+            color c;
+            if (skip == 0) { if (s > cut) c = value; }
+            Ci = c;
+        }",
+    );
+    let grid = Synthetic::new(Surface::Sphere, 4, 4);
+    let shade = |params: &[(&str, f32)]| {
+        let mut run = Run::new(&sh, grid.grid.len());
+        grid.apply(&mut run);
+        for (name, v) in params {
+            run.set_param(name, chiaro_vm::Input::Uniform(&[*v]))
+                .unwrap();
+        }
+        run.execute(&grid.grid, &mut Stage::default(), &mut Report::new(), None);
+        values(&run, "Ci")
+    };
+    let s = grid
+        .globals
+        .iter()
+        .find(|(n, _)| *n == "s")
+        .map(|(_, v)| v.clone())
+        .expect("s");
+    assert!(shade(&[]).iter().all(|c| *c == 2.0));
+    let part = shade(&[("cut", 0.5), ("value", 1.0)]);
+    let n = s.len();
+    for (k, c) in part.iter().enumerate() {
+        let want = if s[k % n] > 0.5 { 1.0 } else { 0.0 };
+        assert_eq!(*c, want, "point {}", k % n);
+    }
+    assert!(shade(&[]).iter().all(|c| *c == 2.0));
+    assert!(shade(&[("skip", 1.0)]).iter().all(|c| *c == 0.0));
+
+    // Points that left a loop early are off for what follows in it, or all of it is skipped.
+    let sh = shader(
+        "surface t(float cut = 2) {
+            color c;
+            float i;
+            for (i = 0; i < 1; i += 1) {
+                if (s > cut) break;
+                c = 2;
+            }
+            Ci = c;
+        }",
+    );
+    let shade = |cut: f32| {
+        let mut run = Run::new(&sh, grid.grid.len());
+        grid.apply(&mut run);
+        run.set_param("cut", chiaro_vm::Input::Uniform(&[cut]))
+            .unwrap();
+        run.execute(&grid.grid, &mut Stage::default(), &mut Report::new(), None);
+        values(&run, "Ci")
+    };
+    assert!(shade(2.0).iter().all(|c| *c == 2.0));
+    for (k, c) in shade(0.5).iter().enumerate() {
+        assert_eq!(
+            *c,
+            if s[k % n] > 0.5 { 0.0 } else { 2.0 },
+            "point {}",
+            k % n
+        );
+    }
+    assert!(shade(2.0).iter().all(|c| *c == 2.0));
+    assert!(shade(-1.0).iter().all(|c| *c == 0.0));
+}
