@@ -24,9 +24,17 @@ pub fn empty() -> Vec<f32> {
 }
 
 /// A buffer of `len` values for a caller that writes them all before it reads any: what
-/// they hold is whatever their last use left.
+/// they hold is whatever their last use left. One at least that long is looked for
+/// first, since a shorter one is filled out with zeros (or moved to grow).
 pub fn take(len: usize) -> Vec<f32> {
-    let mut v = SPARE.with(|s| s.borrow_mut().pop()).unwrap_or_default();
+    let mut v = SPARE
+        .with(|s| {
+            let mut s = s.borrow_mut();
+            let fits = s.iter().rposition(|v| v.len() >= len);
+            fits.map(|i| s.swap_remove(i)).or_else(|| s.pop())
+        })
+        .unwrap_or_default();
+    v.truncate(len);
     v.resize(len, 0.0);
     v
 }

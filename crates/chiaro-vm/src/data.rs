@@ -163,6 +163,13 @@ impl Plane<'_> {
 /// over the grid compiles to straight code for each combination of arguments.
 pub trait Read<const C: usize>: Copy {
     fn read(&self, i: usize) -> [f32; C];
+
+    /// The planes of a varying value, for a loop that cuts them to its own length: read
+    /// through `read`, each point's index is checked against every plane, which keeps
+    /// the loop from vectorising.
+    fn planes(&self) -> Option<[&[f32]; C]> {
+        None
+    }
 }
 
 /// A uniform value.
@@ -184,6 +191,10 @@ impl<const C: usize> Read<C> for Planes<'_, C> {
     #[inline(always)]
     fn read(&self, i: usize) -> [f32; C] {
         std::array::from_fn(|k| self.0[k][i])
+    }
+
+    fn planes(&self) -> Option<[&[f32]; C]> {
+        Some(self.0)
     }
 }
 

@@ -27,6 +27,8 @@ pub struct Shader {
     /// only the others need zeros before a run starts, these at that write or when a
     /// skip passes it (`zero_stale`).
     pub(crate) written_first: Vec<Option<u32>>,
+    /// Per register, whether nothing can read it: a temporary no instruction uses.
+    pub(crate) unseen: Vec<bool>,
     /// Per register, whether it holds a constant.
     pub(crate) constant: Vec<bool>,
     /// The parameters' names, shared with the light samples that carry their values.
@@ -41,8 +43,9 @@ pub struct Shader {
 /// touching it writes every active point (conservatively: a store to one element or a
 /// call's output argument does not count). What a reused register held is never read
 /// there, but where the mask leaves points off, or the write is skipped, so each is
-/// zeroed only then (`Exec::take`, `Exec::settle_fresh`).
-fn written_before_read(program: &Program) -> Vec<Option<u32>> {
+/// zeroed only then (`Exec::take`, `Exec::settle_fresh`). Beside it, whether nothing can
+/// ever read the register: no instruction touches it and it has no name to be asked by.
+fn written_before_read(program: &Program) -> (Vec<Option<u32>>, Vec<bool>) {
     #[derive(Clone, Copy, PartialEq)]
     enum First {
         Untouched,
@@ -94,11 +97,17 @@ fn written_before_read(program: &Program) -> Vec<Option<u32>> {
             }
         }
     }
-    first
+    let unseen = first
+        .iter()
+        .zip(&program.registers)
+        .map(|(f, r)| *f == First::Untouched && r.name.is_none())
+        .collect();
+    let written = first
         .into_iter()
         .zip(at)
         .map(|(f, at)| at.filter(|_| f == First::Written))
-        .collect()
+        .collect();
+    (written, unseen)
 }
 
 /// The pc of each `Loop`'s own `LoopNext` (its `LoopEnd` when it has none).
@@ -205,7 +214,7 @@ impl Shader {
         } else {
             Emission::Ambient
         };
-        let written_first = written_before_read(&program);
+        let (written_first, unseen) = written_before_read(&program);
         let mut constant = vec![false; layouts.len()];
         for (r, _) in &constants {
             constant[*r] = true;
@@ -225,6 +234,7 @@ impl Shader {
             emission,
             program,
             written_first,
+            unseen,
             constant,
             param_names,
             pool: Mutex::new(Vec::new()),
@@ -299,7 +309,7 @@ impl Shader {
     ) -> Vec<bool> {
         let mut fresh = vec![false; regs.len()];
         for (i, r) in regs.iter_mut().enumerate() {
-            if self.constant[i] || given.iter().any(|g| g.0 as usize == i) {
+            if self.constant[i] || self.unseen[i] || given.iter().any(|g| g.0 as usize == i) {
                 continue;
             }
             if !masked && self.written_first[i].is_some() && self.layouts[i].varying {

@@ -315,6 +315,11 @@ impl Exec<'_> {
 /// `binary` left their per-point closures calls.
 #[inline(never)]
 fn dot_loop(o: &mut [f32], plane: usize, lanes: Lanes<'_>, a: impl Read<3>, b: impl Read<3>) {
+    if let (Lanes::All(n), Some(a), Some(b)) = (lanes, a.planes(), b.planes()) {
+        if plane == n {
+            return dot_planes(&mut o[..n], a, b);
+        }
+    }
     fill::<1>(o, plane, lanes, |i| {
         let (p, q) = (a.read(i), b.read(i));
         [p[0] * q[0] + p[1] * q[1] + p[2] * q[2]]
@@ -349,6 +354,18 @@ fn compare_loop(
 #[inline(always)]
 fn truth((o, plane, lanes): (&mut [f32], usize, Lanes<'_>), test: impl Fn(usize) -> bool) {
     fill::<1>(o, plane, lanes, |i| [f32::from(u8::from(test(i)))]);
+}
+
+crate::simd::dispatched! {
+    /// `dot_loop` over every point of two varying triples, each plane cut to the loop's
+    /// length so that no index needs a check.
+    fn dot_planes(o: &mut [f32], a: [&[f32]; 3], b: [&[f32]; 3]) {
+        let n = o.len();
+        let ([ax, ay, az], [bx, by, bz]) = (a.map(|p| &p[..n]), b.map(|p| &p[..n]));
+        for i in 0..n {
+            o[i] = ax[i] * bx[i] + ay[i] * by[i] + az[i] * bz[i];
+        }
+    }
 }
 
 /// `a × b` over the grid, as `dot_loop`.

@@ -147,11 +147,35 @@ fn face_forward(
     lanes: Lanes<'_>,
     (a, b, c): (impl Read<3>, impl Read<3>, impl Read<3>),
 ) {
+    if let (Lanes::All(n), Some(a), Some(b), Some(c)) = (lanes, a.planes(), b.planes(), c.planes())
+    {
+        if plane == n {
+            return face_forward_planes(out, n, a, b, c);
+        }
+    }
     fill::<3>(out, plane, lanes, |i| {
         let (v, view, re): (V3, V3, V3) = (a.read(i), b.read(i), c.read(i));
         let s = if dot(view, re) > 0.0 { -1.0 } else { 1.0 };
         [v[0] * s, v[1] * s, v[2] * s]
     })
+}
+
+crate::simd::dispatched! {
+    /// `face_forward` over every point of varying arguments, each plane cut to `n` here
+    /// so that no index needs a check.
+    fn face_forward_planes(out: &mut [f32], n: usize, a: [&[f32]; 3], b: [&[f32]; 3], c: [&[f32]; 3]) {
+        let [ax, ay, az] = a.map(|p| &p[..n]);
+        let [bx, by, bz] = b.map(|p| &p[..n]);
+        let [cx, cy, cz] = c.map(|p| &p[..n]);
+        let (ox, rest) = out.split_at_mut(n);
+        let (oy, oz) = rest.split_at_mut(n);
+        let (oy, oz) = (&mut oy[..n], &mut oz[..n]);
+        for i in 0..n {
+            let view = [bx[i], by[i], bz[i]];
+            let s = if dot(view, [cx[i], cy[i], cz[i]]) > 0.0 { -1.0 } else { 1.0 };
+            (ox[i], oy[i], oz[i]) = (ax[i] * s, ay[i] * s, az[i] * s);
+        }
+    }
 }
 
 pub(crate) fn reflect_value(i: V3, n: V3) -> V3 {

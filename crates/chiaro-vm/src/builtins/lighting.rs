@@ -7,6 +7,7 @@
 use chiaro_bytecode::Reg;
 
 use crate::buffers;
+use crate::data::Plane;
 use crate::exec::Exec;
 use crate::lanes::Lanes;
 use crate::math::{dot, normalize, pow01, V3};
@@ -161,10 +162,11 @@ fn exponent(roughness: f32) -> f32 {
 
 /// One value per point of a float argument (a uniform one repeated).
 fn per_point(ex: &mut Exec<'_>, r: Reg) -> Vec<f32> {
-    let mut out = buffers::take(ex.n);
-    let s = ex.src(r);
-    for (i, x) in out.iter_mut().enumerate() {
-        *x = s.at(0, i);
+    let n = ex.n;
+    let mut out = buffers::take(n);
+    match ex.src(r).plane(0) {
+        Plane::Uniform(v) => out.fill(v),
+        Plane::Varying(p) => out.copy_from_slice(&p[..n]),
     }
     out
 }
