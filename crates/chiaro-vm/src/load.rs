@@ -29,6 +29,9 @@ pub struct Shader {
     pub(crate) written_first: Vec<Option<u32>>,
     /// Per register, whether nothing can read it: a temporary no instruction uses.
     pub(crate) unseen: Vec<bool>,
+    /// Where a light leaves what its surfaces read, found once rather than by name at
+    /// every grid.
+    pub(crate) outputs: LightOutputs,
     /// Per register, whether it holds a constant.
     pub(crate) constant: Vec<bool>,
     /// The parameters' names, shared with the light samples that carry their values.
@@ -36,6 +39,19 @@ pub struct Shader {
     /// Register files of finished runs, reused by the next (a grid's worth of buffers
     /// allocated once, not once per grid).
     pub(crate) pool: Mutex<Vec<Vec<Vec<f32>>>>,
+}
+
+/// The registers of what a light hands its surfaces: `L`, `Cl` and `Ol`, and the
+/// `__category`, `__nondiffuse` and `__nonspecular` it may declare (as globals or
+/// parameters).
+#[derive(Debug, Default)]
+pub(crate) struct LightOutputs {
+    pub l: Option<(Reg, Layout)>,
+    pub cl: Option<(Reg, Layout)>,
+    pub ol: Option<(Reg, Layout)>,
+    pub category: Option<(Reg, Layout)>,
+    pub nondiffuse: Option<(Reg, Layout)>,
+    pub nonspecular: Option<(Reg, Layout)>,
 }
 
 /// Where a run first writes each register whole before reading it (its place in `init`
@@ -224,7 +240,7 @@ impl Shader {
             .iter()
             .map(|p| Arc::from(p.name.as_str()))
             .collect();
-        Ok(Shader {
+        let mut shader = Shader {
             init_next: continue_points(&program.init),
             code_next: continue_points(&program.code),
             layouts,
@@ -238,7 +254,18 @@ impl Shader {
             constant,
             param_names,
             pool: Mutex::new(Vec::new()),
-        })
+            outputs: LightOutputs::default(),
+        };
+        let named = |s: &Shader, name: &str| s.global(name).or_else(|| s.param(name));
+        shader.outputs = LightOutputs {
+            l: shader.global("L"),
+            cl: shader.global("Cl"),
+            ol: shader.global("Ol"),
+            category: named(&shader, "__category"),
+            nondiffuse: named(&shader, "__nondiffuse"),
+            nonspecular: named(&shader, "__nonspecular"),
+        };
+        Ok(shader)
     }
 
     pub fn name(&self) -> &str {

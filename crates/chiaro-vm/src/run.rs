@@ -347,8 +347,9 @@ impl<'s> Run<'s> {
     /// spare buffer in its place, as a finished run's registers hold what they held).
     pub fn into_light_sample(mut self) -> LightSample {
         let n = self.n;
-        let mut triple = |name: &str| -> Vec<f32> {
-            match self.shader.global(name) {
+        let outputs = &self.shader.outputs;
+        let mut triple = |reg: Option<(Reg, Layout)>| -> Vec<f32> {
+            match reg {
                 Some((r, l)) if l.varying && self.regs[r.0 as usize].len() == 3 * n => {
                     std::mem::replace(&mut self.regs[r.0 as usize], buffers::take(3 * n))
                 }
@@ -359,21 +360,19 @@ impl<'s> Run<'s> {
             }
         };
         // The `L` of `illuminate` or `solar`, for a light that never names `L` itself.
-        let l = match (self.emitted_l.take(), self.shader.global("L")) {
+        let l = match (self.emitted_l.take(), outputs.l) {
             (Some(emitted), None) => emitted,
-            (emitted, _) => {
+            (emitted, l) => {
                 if let Some(e) = emitted {
                     buffers::give(e);
                 }
-                triple("L")
+                triple(l)
             }
         };
-        let (cl, ol) = (triple("Cl"), triple("Ol"));
-        let flag = |name: &str| {
-            self.get(name)
-                .is_some_and(|(l, v)| l.base == Base::Float && v[0] != 0.0)
-        };
-        let category = match self.get("__category") {
+        let (cl, ol) = (triple(outputs.cl), triple(outputs.ol));
+        let value = |reg: Option<(Reg, Layout)>| reg.map(|(r, l)| (l, &self.regs[r.0 as usize]));
+        let flag = |reg| value(reg).is_some_and(|(l, v)| l.base == Base::Float && v[0] != 0.0);
+        let category = match value(outputs.category) {
             Some((l, v)) if l.base == Base::String => self.text(v[0]).to_owned(),
             _ => String::new(),
         };
@@ -406,11 +405,11 @@ impl<'s> Run<'s> {
             ol,
             lit: match self.shader.emission() {
                 Emission::Ambient => Vec::new(),
-                _ => self.lit.clone().unwrap_or_else(|| vec![false; n]),
+                _ => self.lit.take().unwrap_or_else(|| vec![false; n]),
             },
             category,
-            nondiffuse: flag("__nondiffuse"),
-            nonspecular: flag("__nonspecular"),
+            nondiffuse: flag(outputs.nondiffuse),
+            nonspecular: flag(outputs.nonspecular),
             params,
         }
     }
