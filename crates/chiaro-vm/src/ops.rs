@@ -161,12 +161,16 @@ impl Exec<'_> {
                         let pb = y.plane(if cb == 1 { 0 } else { k });
                         arithmetic(op, &mut o[k * plane..(k + 1) * plane], pa, pb, lanes);
                     }
-                    // A quick scan first: a zero divisor is rare, counting under the mask is not free.
-                    let any_zero = (0..cb).any(|k| match y.plane(k) {
-                        Plane::Uniform(v) => v == 0.0,
-                        Plane::Varying(p) => p.contains(&0.0),
-                    });
-                    if op == Div && any_zero {
+                    // A quick scan first, of divisors only: a zero divisor is rare, counting
+                    // under the mask is not free, and a scan that stops at the first zero
+                    // goes one point at a time.
+                    let any_zero = || {
+                        (0..cb).any(|k| match y.plane(k) {
+                            Plane::Uniform(v) => v == 0.0,
+                            Plane::Varying(p) => p.iter().fold(false, |z, x| z | (*x == 0.0)),
+                        })
+                    };
+                    if op == Div && any_zero() {
                         zero_divisors = count(lanes, |i| (0..cb).any(|k| y.at(k, i) == 0.0));
                     }
                 }

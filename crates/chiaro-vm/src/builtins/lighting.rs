@@ -62,7 +62,8 @@ fn sum(
         let lights = ex.lights.as_deref().unwrap_or(&[]);
         for (l, dir) in lights.iter().zip(&ex.light_dirs).filter(|(l, _)| keep(l)) {
             weights(dir, &mut w);
-            let everywhere = l.lit.iter().all(|x| *x);
+            // Without a test per point to stop at, the loop goes eight flags at a time.
+            let everywhere = l.lit.iter().fold(true, |all, x| all & x);
             match lanes {
                 Lanes::All(_) if everywhere && plane == n => add_weighted(&mut out, &w, &l.cl, n),
                 _ => {
@@ -195,7 +196,10 @@ fn power_by_squaring(w: &mut [f32], k: u32) {
 /// `8/roughness`), up to 256.
 fn whole_exponent(rough: &[f32]) -> Option<u32> {
     let first = *rough.first()?;
-    if rough.iter().any(|r| *r != first) {
+    if rough
+        .iter()
+        .fold(false, |differs, r| differs | (*r != first))
+    {
         return None;
     }
     let e = exponent(first);
@@ -207,7 +211,11 @@ pub fn specular(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
     let n = ex.n;
     let (normals, views) = (unit_planes(ex, args[0]), unit_planes(ex, args[1]));
     let rough = per_point(ex, args[2]);
-    let whole = whole_exponent(&rough);
+    let whole = if ex.src(args[2]).varying() {
+        whole_exponent(&rough)
+    } else {
+        whole_exponent(&rough[..1.min(rough.len())])
+    };
     sum(
         ex,
         dst,
