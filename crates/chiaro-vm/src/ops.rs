@@ -53,6 +53,9 @@ impl Exec<'_> {
     }
 
     fn move_value(&mut self, dst: Reg, src: Reg) {
+        if self.uniform_move(dst, src).is_some() {
+            return;
+        }
         let (dl, sl) = (self.layout(dst), self.layout(src));
         let mut out = self.take(dst, &[src]);
         {
@@ -100,42 +103,75 @@ impl Exec<'_> {
         self.put(dst, out);
     }
 
-    /// `a op b` on two uniform floats, the arithmetic of loop counters and parameters:
-    /// one number, so no buffer is taken or copied. `None` for any other operation.
-    fn uniform_float(&mut self, op: BinaryOp, dst: Reg, a: Reg, b: Reg) -> Option<()> {
+    /// `a op b` on uniform floats and triples (a float paired with a triple applies to
+    /// each component), the arithmetic of loop counters and parameters: a few numbers,
+    /// so no buffer is taken or copied. `None` for any other operation, and for a zero
+    /// divisor (the general path reports it).
+    fn uniform_values(&mut self, op: BinaryOp, dst: Reg, a: Reg, b: Reg) -> Option<()> {
         use BinaryOp::*;
-        let uniform_float = |l: Layout| !l.varying && l.width() == 1 && l.base == Base::Float;
+        let plain = |l: Layout| {
+            !l.varying && !l.array && (l.comps == 1 || l.comps == 3) && l.base != Base::String
+        };
         let (dl, al, bl) = (self.layout(dst), self.layout(a), self.layout(b));
-        if !(uniform_float(dl) && uniform_float(al) && uniform_float(bl)) {
+        let w = dl.comps;
+        let fits = |l: Layout| plain(l) && (l.comps == 1 || l.comps == w);
+        if !(plain(dl) && fits(al) && fits(bl)) || (w == 3 && !matches!(op, Add | Sub | Mul | Div))
+        {
             return None;
         }
-        let (p, q) = (self.regs[a.0 as usize][0], self.regs[b.0 as usize][0]);
+        let (x, y) = (&self.regs[a.0 as usize], &self.regs[b.0 as usize]);
+        let at = |v: &[f32], l: Layout, k: usize| v[if l.comps == 1 { 0 } else { k }];
         let truth = |c: bool| f32::from(u8::from(c));
-        let r = match op {
-            Add => p + q,
-            Sub => p - q,
-            Mul => p * q,
-            Div if q == 0.0 => return None,
-            Div => p / q,
-            Lt => truth(p < q),
-            Le => truth(p <= q),
-            Gt => truth(p > q),
-            Ge => truth(p >= q),
-            Eq => truth(p == q),
-            Ne => truth(p != q),
-            And => truth(p != 0.0 && q != 0.0),
-            Or => truth(p != 0.0 || q != 0.0),
-            Dot | Cross => return None,
-        };
-        self.regs[dst.0 as usize][0] = r;
-        if let Some(w) = self.written.as_mut() {
-            w[dst.0 as usize] = true;
+        let mut r = [0.0; 3];
+        for (k, r) in r[..w].iter_mut().enumerate() {
+            let (p, q) = (at(x, al, k), at(y, bl, k));
+            *r = match op {
+                Add => p + q,
+                Sub => p - q,
+                Mul => p * q,
+                Div if q == 0.0 => return None,
+                Div => p / q,
+                Lt => truth(p < q),
+                Le => truth(p <= q),
+                Gt => truth(p > q),
+                Ge => truth(p >= q),
+                Eq => truth(p == q),
+                Ne => truth(p != q),
+                And => truth(p != 0.0 && q != 0.0),
+                Or => truth(p != 0.0 || q != 0.0),
+                Dot | Cross => return None,
+            };
+        }
+        self.regs[dst.0 as usize][..w].copy_from_slice(&r[..w]);
+        if let Some(wr) = self.written.as_mut() {
+            wr[dst.0 as usize] = true;
+        }
+        Some(())
+    }
+
+    /// `dst = src` between uniform values of up to 16 numbers (a float given to a triple
+    /// goes to each component): the parameter defaults, without a buffer taken or copied.
+    fn uniform_move(&mut self, dst: Reg, src: Reg) -> Option<()> {
+        let (dl, sl) = (self.layout(dst), self.layout(src));
+        let (w, sw) = (dl.width(), sl.width());
+        let matrix_of_float = dl.base == Base::Matrix && sw == 1;
+        if dl.varying || sl.varying || matrix_of_float || w > 16 || (sw != 1 && sw < w) {
+            return None;
+        }
+        let mut v = [0.0; 16];
+        let s = &self.regs[src.0 as usize];
+        for (k, v) in v[..w].iter_mut().enumerate() {
+            *v = s[if sw == 1 { 0 } else { k }];
+        }
+        self.regs[dst.0 as usize][..w].copy_from_slice(&v[..w]);
+        if let Some(wr) = self.written.as_mut() {
+            wr[dst.0 as usize] = true;
         }
         Some(())
     }
 
     fn binary(&mut self, op: BinaryOp, dst: Reg, a: Reg, b: Reg) {
-        if self.uniform_float(op, dst, a, b).is_some() {
+        if self.uniform_values(op, dst, a, b).is_some() {
             return;
         }
         let (dl, al, bl) = (self.layout(dst), self.layout(a), self.layout(b));

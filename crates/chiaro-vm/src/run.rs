@@ -446,7 +446,7 @@ fn check_outputs(exec: &mut Exec<'_>) {
         let l = shader.layout(g.reg);
         let v = &exec.regs[g.reg.0 as usize];
         // One pass over the buffer first: NaN is rare, counting by point is not free.
-        if v.iter().map(|x| u32::from(!x.is_finite())).sum::<u32>() == 0 {
+        if !v.iter().fold(false, |bad, x| bad | !x.is_finite()) {
             continue;
         }
         let plane = l.plane(exec.n);

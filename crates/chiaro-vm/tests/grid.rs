@@ -623,3 +623,44 @@ fn what_a_grid_leaves_in_a_block_written_register_never_shows_on_the_next() {
     assert!(shade(2.0).iter().all(|c| *c == 2.0));
     assert!(shade(-1.0).iter().all(|c| *c == 0.0));
 }
+
+/// Uniform floats and triples are worked out without the grid's buffers; the values and
+/// the report of a zero divisor are those of the general path.
+#[test]
+fn uniform_triples_compute_as_varying_ones_do() {
+    let sh = shader(
+        "surface t(uniform color c = color(1, 2, 3); uniform float k = 2, z = 0;
+                   output uniform color a = 0, d = 0; output uniform point p = 0;
+                   output varying color v = 0) {
+            a = c * k - color(0.5);
+            p = point(k) / point(4, 8, 16);
+            d = c / z;
+            v = c * (s + k);
+            Ci = v;
+        }",
+    );
+    let g = Synthetic::new(Surface::Square, 2, 2);
+    let (run, report) = on_grid(&sh, &g, &mut Stage::default());
+    assert_eq!(values(&run, "a"), vec![1.5, 3.5, 5.5]);
+    assert_eq!(values(&run, "p"), vec![0.5, 0.25, 0.125]);
+    assert_eq!(values(&run, "d"), vec![0.0; 3]);
+    let s = g
+        .globals
+        .iter()
+        .find(|(n, _)| *n == "s")
+        .map(|(_, v)| v.clone())
+        .expect("s");
+    let (v, n) = (values(&run, "v"), s.len());
+    for (k, c) in [1.0f32, 2.0, 3.0].iter().enumerate() {
+        for (i, s) in s.iter().enumerate() {
+            assert_eq!(v[k * n + i], c * (s + 2.0));
+        }
+    }
+    let lines = report.lines();
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("test.sl:6: warning: division by zero")),
+        "{lines:#?}"
+    );
+}
