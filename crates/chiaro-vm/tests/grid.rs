@@ -22,6 +22,16 @@ fn values(run: &Run<'_>, name: &str) -> Vec<f32> {
     run.get(name).expect("the output exists").1.to_vec()
 }
 
+/// A global a synthetic grid gives its runs.
+fn global(grid: &Synthetic, name: &str) -> Vec<f32> {
+    let (_, v) = grid
+        .globals
+        .iter()
+        .find(|(n, _)| *n == name)
+        .expect("a global of the grid");
+    v.clone()
+}
+
 #[test]
 fn derivatives_on_a_square_are_the_analytic_ones() {
     let sh = shader(
@@ -575,12 +585,7 @@ fn what_a_grid_leaves_in_a_block_written_register_never_shows_on_the_next() {
         run.execute(&grid.grid, &mut Stage::default(), &mut Report::new(), None);
         values(&run, "Ci")
     };
-    let s = grid
-        .globals
-        .iter()
-        .find(|(n, _)| *n == "s")
-        .map(|(_, v)| v.clone())
-        .expect("s");
+    let s = global(&grid, "s");
     assert!(shade(&[]).iter().all(|c| *c == 2.0));
     let part = shade(&[("cut", 0.5), ("value", 1.0)]);
     let n = s.len();
@@ -644,12 +649,7 @@ fn uniform_triples_compute_as_varying_ones_do() {
     assert_eq!(values(&run, "a"), vec![1.5, 3.5, 5.5]);
     assert_eq!(values(&run, "p"), vec![0.5, 0.25, 0.125]);
     assert_eq!(values(&run, "d"), vec![0.0; 3]);
-    let s = g
-        .globals
-        .iter()
-        .find(|(n, _)| *n == "s")
-        .map(|(_, v)| v.clone())
-        .expect("s");
+    let s = global(&g, "s");
     let (v, n) = (values(&run, "v"), s.len());
     for (k, c) in [1.0f32, 2.0, 3.0].iter().enumerate() {
         for (i, s) in s.iter().enumerate() {
