@@ -5,11 +5,14 @@
 
 use std::borrow::Cow;
 
-use chiaro_bytecode::{LightLoop, Reg};
+use chiaro_bytecode::{BinaryOp, LightLoop, Reg};
 
 use crate::buffers;
+use crate::data::Plane;
 use crate::exec::{global_source, Exec, Frame, LightSelect};
+use crate::lanes::Lanes;
 use crate::math::{dot, normalize, V3};
+use crate::ops::arithmetic;
 use crate::services::{Emission, LightQuery};
 
 /// Whether direction `d` lies within `angle` of `axis` (both at point `i`).
@@ -118,28 +121,22 @@ impl Exec<'_> {
             }
             LightLoop::Illuminate | LightLoop::Solar => {
                 let n = self.n;
-                let mut l = buffers::empty();
-                l.clear();
+                let mut l = buffers::take(3 * n);
                 if kind == LightLoop::Illuminate {
-                    match self.global_src("Ps") {
-                        Some(ps) => l.extend_from_slice(&ps.triple_planes(n)),
-                        None => l.resize(3 * n, 0.0),
-                    }
-                    if let Some(from) = position.map(|r| self.src(r)) {
-                        for k in 0..3 {
-                            let lk = &mut l[k * n..(k + 1) * n];
-                            match from.plane(k) {
-                                crate::data::Plane::Uniform(f) => {
-                                    lk.iter_mut().for_each(|x| *x -= f)
-                                }
-                                crate::data::Plane::Varying(f) => {
-                                    lk.iter_mut().zip(f).for_each(|(x, f)| *x -= f)
-                                }
-                            }
-                        }
+                    // L = Ps - from, written in one pass.
+                    let ps = self.global_src("Ps").map(|s| s.triple_planes(n));
+                    let from = position.map(|r| self.src(r));
+                    for k in 0..3 {
+                        let p = match &ps {
+                            Some(p) => Plane::Varying(&p[k * n..(k + 1) * n]),
+                            None => Plane::Uniform(0.0),
+                        };
+                        let f = from.map_or(Plane::Uniform(0.0), |f| f.plane(k));
+                        let lk = &mut l[k * n..(k + 1) * n];
+                        arithmetic(BinaryOp::Sub, lk, p, f, Lanes::All(n));
                     }
                 } else {
-                    l.resize(3 * n, 0.0);
+                    l.fill(0.0);
                     if let Some(a) = axis.map(|r| self.src(r)) {
                         for k in 0..3 {
                             for (i, x) in l[k * n..(k + 1) * n].iter_mut().enumerate() {

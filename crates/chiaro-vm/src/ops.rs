@@ -452,7 +452,7 @@ crate::simd::dispatched! {
     /// One component of `a op b` for `+ - * /` (division by zero gives 0): loops the
     /// compiler vectorises, one per kind of operand, so the common case costs what the
     /// arithmetic does.
-    fn arithmetic(op: BinaryOp, out: &mut [f32], a: Plane<'_>, b: Plane<'_>, lanes: Lanes<'_>) {
+    pub(crate) fn arithmetic(op: BinaryOp, out: &mut [f32], a: Plane<'_>, b: Plane<'_>, lanes: Lanes<'_>) {
         macro_rules! run {
             ($f:expr) => {{
                 let f = $f;
