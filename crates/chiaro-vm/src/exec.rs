@@ -94,6 +94,8 @@ pub(crate) struct Exec<'r> {
     pub emitted: Option<Mask>,
     /// The light the innermost `illuminance` is at, for `lightsource()`.
     pub light: Option<usize>,
+    /// The parameters the scene gave, put in place after `init`.
+    pub given_params: &'r [(Reg, Vec<f32>)],
     /// Spaces the run knows itself: `"shader"`, `"object"`.
     pub spaces: &'r [(String, Matrix4)],
     /// Globals the caller gave that the shader does not use (lights still need `P`, `N`).
@@ -219,6 +221,17 @@ impl<'r> Exec<'r> {
         while pc < code.len() {
             self.pc = pc as u32;
             let inst = &code[pc];
+            // A default the scene's value replaces after `init` (`Shader::defaults`).
+            let given = |r: &Reg| self.given_params.iter().any(|(p, _)| p == r);
+            if init
+                && shader
+                    .defaults
+                    .get(pc)
+                    .is_some_and(|d| d.as_ref().is_some_and(given))
+            {
+                pc += 1;
+                continue;
+            }
             if self.written.is_some() {
                 self.check_reads(inst);
             }

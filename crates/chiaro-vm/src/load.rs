@@ -29,6 +29,9 @@ pub struct Shader {
     pub(crate) written_first: Vec<Option<u32>>,
     /// Per register, whether nothing can read it: a temporary no instruction uses.
     pub(crate) unseen: Vec<bool>,
+    /// Per instruction of `init`, the parameter whose default it computes, for a run
+    /// given that parameter to skip (`overridable_defaults`).
+    pub(crate) defaults: Vec<Option<Reg>>,
     /// Where a light leaves what its surfaces read, found once rather than by name at
     /// every grid.
     pub(crate) outputs: LightOutputs,
@@ -52,6 +55,49 @@ pub(crate) struct LightOutputs {
     pub category: Option<(Reg, Layout)>,
     pub nondiffuse: Option<(Reg, Layout)>,
     pub nonspecular: Option<(Reg, Layout)>,
+}
+
+/// Per instruction of `init`, the parameter it computes the default of when nothing else
+/// depends on it: an instruction that only writes that parameter (a move, arithmetic, or a
+/// transform), which no later instruction of `init` reads. A run whose scene gives the
+/// parameter skips it: a light's `from = point "shader" (0, 0, 0)` costs a transform per
+/// grid that the scene's `"from"` then overwrites. `init` with any block skips nothing.
+fn overridable_defaults(program: &Program) -> Vec<Option<Reg>> {
+    let init = &program.init;
+    let mut out = vec![None; init.len()];
+    let blocks = init.iter().any(|i| {
+        matches!(
+            i,
+            Inst::If { .. } | Inst::Loop { .. } | Inst::Light { .. } | Inst::Function { .. }
+        )
+    });
+    if blocks {
+        return out;
+    }
+    let pure_call = |import: u32| {
+        program
+            .imports
+            .get(import as usize)
+            .is_some_and(|i| matches!(i.name.as_str(), "transform" | "vtransform" | "ntransform"))
+    };
+    for (pc, inst) in init.iter().enumerate() {
+        let simple = match inst {
+            Inst::Move { .. } | Inst::Unary { .. } | Inst::Binary { .. } | Inst::Compose { .. } => {
+                true
+            }
+            Inst::Call { import, .. } => pure_call(*import),
+            _ => false,
+        };
+        let Some(d) = inst.dst().filter(|_| simple) else {
+            continue;
+        };
+        let param = program.params.iter().any(|p| p.reg == d);
+        let read_later = init[pc + 1..].iter().any(|i| i.reads().contains(&d));
+        if param && !read_later {
+            out[pc] = Some(d);
+        }
+    }
+    out
 }
 
 /// Where a run first writes each register whole before reading it (its place in `init`
@@ -231,6 +277,7 @@ impl Shader {
             Emission::Ambient
         };
         let (written_first, unseen) = written_before_read(&program);
+        let defaults = overridable_defaults(&program);
         let mut constant = vec![false; layouts.len()];
         for (r, _) in &constants {
             constant[*r] = true;
@@ -255,6 +302,7 @@ impl Shader {
             param_names,
             pool: Mutex::new(Vec::new()),
             outputs: LightOutputs::default(),
+            defaults,
         };
         let named = |s: &Shader, name: &str| s.global(name).or_else(|| s.param(name));
         shader.outputs = LightOutputs {

@@ -289,6 +289,7 @@ impl<'s> Run<'s> {
             emitted_l: None,
             emitted: None,
             light: None,
+            given_params: &self.params,
             spaces: &self.spaces,
             inputs: &self.inputs,
             rng: self.seed,

@@ -664,3 +664,36 @@ fn uniform_triples_compute_as_varying_ones_do() {
         "{lines:#?}"
     );
 }
+
+/// A default the scene's value replaces is not worked out: a light's `from` default is a
+/// transform per grid. One another default reads still is.
+#[test]
+fn a_default_the_scene_replaces_is_not_computed() {
+    let sh = shader(
+        "surface t(point p = point \"nowhere\" (0, 0, 0); float a = 1; float b = a * 2) {
+            Ci = color(xcomp(p), a, b);
+        }",
+    );
+    let g = Synthetic::new(Surface::Square, 1, 1);
+    let shade = |given: &[(&str, &[f32])]| {
+        let mut run = Run::new(&sh, g.grid.len());
+        g.apply(&mut run);
+        for (name, v) in given {
+            run.set_param(name, chiaro_vm::Input::Uniform(v)).unwrap();
+        }
+        let mut report = Report::new();
+        run.execute(&g.grid, &mut Stage::default(), &mut report, None);
+        (values(&run, "Ci"), report.lines())
+    };
+    let (ci, lines) = shade(&[]);
+    assert_eq!((ci[0], ci[1], ci[2]), (0.0, 1.0, 2.0));
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.contains("unknown coordinate system \"nowhere\"")),
+        "{lines:#?}"
+    );
+    let (ci, lines) = shade(&[("p", &[5.0, 0.0, 0.0]), ("a", &[3.0])]);
+    assert_eq!((ci[0], ci[1], ci[2]), (5.0, 3.0, 2.0));
+    assert!(lines.is_empty(), "{lines:#?}");
+}
