@@ -51,7 +51,9 @@ impl Exec<'_> {
         };
         let lights = self.services.lights(&query);
         drop((p, normals));
-        let mut dirs = std::mem::take(&mut self.light_dirs);
+        // One direction per light, in the lights' order: any left over go back as spares.
+        self.light_dirs.drain(..).for_each(buffers::give);
+        let mut dirs = Vec::with_capacity(lights.len());
         for l in &lights {
             let mut d = buffers::take(3 * n);
             if l.l.len() >= 3 * n {
@@ -209,7 +211,6 @@ impl Exec<'_> {
                 return end_at as usize + 1;
             };
             let mut to_light = buffers::empty();
-            to_light.clear();
             to_light.extend(lights[j].l.iter().map(|x| -x));
             let lit = &lights[j].lit;
             if !lit.is_empty() {

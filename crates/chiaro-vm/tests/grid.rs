@@ -11,8 +11,21 @@ use common::shader;
 
 /// Runs `sh` on a synthetic grid and returns the run (for its outputs) and its report.
 fn on_grid<'s>(sh: &'s Shader, grid: &'s Synthetic, stage: &mut Stage) -> (Run<'s>, Report) {
+    given(sh, grid, stage, &[])
+}
+
+/// `on_grid` with uniform parameter values from the scene.
+fn given<'s>(
+    sh: &'s Shader,
+    grid: &'s Synthetic,
+    stage: &mut Stage,
+    params: &[(&str, &[f32])],
+) -> (Run<'s>, Report) {
     let mut run = Run::new(sh, grid.grid.len());
     grid.apply(&mut run);
+    for (name, v) in params {
+        run.set_param(name, chiaro_vm::Input::Uniform(v)).unwrap();
+    }
     let mut report = Report::new();
     run.execute(&grid.grid, stage, &mut report, None);
     (run, report)
@@ -575,26 +588,19 @@ fn what_a_grid_leaves_in_a_block_written_register_never_shows_on_the_next() {
         }",
     );
     let grid = Synthetic::new(Surface::Sphere, 4, 4);
-    let shade = |params: &[(&str, f32)]| {
-        let mut run = Run::new(&sh, grid.grid.len());
-        grid.apply(&mut run);
-        for (name, v) in params {
-            run.set_param(name, chiaro_vm::Input::Uniform(&[*v]))
-                .unwrap();
-        }
-        run.execute(&grid.grid, &mut Stage::default(), &mut Report::new(), None);
-        values(&run, "Ci")
+    let shade = |params: &[(&str, &[f32])]| {
+        values(&given(&sh, &grid, &mut Stage::default(), params).0, "Ci")
     };
     let s = global(&grid, "s");
     assert!(shade(&[]).iter().all(|c| *c == 2.0));
-    let part = shade(&[("cut", 0.5), ("value", 1.0)]);
+    let part = shade(&[("cut", &[0.5]), ("value", &[1.0])]);
     let n = s.len();
     for (k, c) in part.iter().enumerate() {
         let want = if s[k % n] > 0.5 { 1.0 } else { 0.0 };
         assert_eq!(*c, want, "point {}", k % n);
     }
     assert!(shade(&[]).iter().all(|c| *c == 2.0));
-    assert!(shade(&[("skip", 1.0)]).iter().all(|c| *c == 0.0));
+    assert!(shade(&[("skip", &[1.0])]).iter().all(|c| *c == 0.0));
 
     // Points that left a loop early are off for what follows in it, or all of it is skipped.
     let sh = shader(
@@ -609,12 +615,10 @@ fn what_a_grid_leaves_in_a_block_written_register_never_shows_on_the_next() {
         }",
     );
     let shade = |cut: f32| {
-        let mut run = Run::new(&sh, grid.grid.len());
-        grid.apply(&mut run);
-        run.set_param("cut", chiaro_vm::Input::Uniform(&[cut]))
-            .unwrap();
-        run.execute(&grid.grid, &mut Stage::default(), &mut Report::new(), None);
-        values(&run, "Ci")
+        values(
+            &given(&sh, &grid, &mut Stage::default(), &[("cut", &[cut])]).0,
+            "Ci",
+        )
     };
     assert!(shade(2.0).iter().all(|c| *c == 2.0));
     for (k, c) in shade(0.5).iter().enumerate() {
@@ -675,14 +679,8 @@ fn a_default_the_scene_replaces_is_not_computed() {
         }",
     );
     let g = Synthetic::new(Surface::Square, 1, 1);
-    let shade = |given: &[(&str, &[f32])]| {
-        let mut run = Run::new(&sh, g.grid.len());
-        g.apply(&mut run);
-        for (name, v) in given {
-            run.set_param(name, chiaro_vm::Input::Uniform(v)).unwrap();
-        }
-        let mut report = Report::new();
-        run.execute(&g.grid, &mut Stage::default(), &mut report, None);
+    let shade = |params: &[(&str, &[f32])]| {
+        let (run, report) = given(&sh, &g, &mut Stage::default(), params);
         (values(&run, "Ci"), report.lines())
     };
     let (ci, lines) = shade(&[]);
