@@ -6,8 +6,6 @@
 //! (`shadertest_hd` and `fbm_hd` at a third of their size). The bits are the same: Rust
 //! fuses no `a * b + c` into one rounding unless asked to.
 
-use wide::f32x4;
-
 /// Whether to run the AVX2 and FMA versions: the shading VM's answer, so that one
 /// `CHIARO_NO_AVX2` in the environment runs the baseline code everywhere.
 #[cfg(target_arch = "x86_64")]
@@ -62,21 +60,3 @@ macro_rules! dispatched {
 }
 
 pub(crate) use dispatched;
-
-/// `mask ? a : b` in each lane (`mask` all ones or all zeros): one `blendvps` in the
-/// AVX2 copy of a dispatched loop (`WIDE`), three bitwise operations in the baseline one,
-/// as `wide` compiles its own `select` for the baseline whatever calls it. The sampler
-/// picks a score of times per four cells.
-#[inline(always)]
-pub(crate) fn pick<const WIDE: bool>(mask: f32x4, a: f32x4, b: f32x4) -> f32x4 {
-    #[cfg(target_arch = "x86_64")]
-    if WIDE {
-        use bytemuck::cast;
-        use std::arch::x86_64::{__m128, _mm_blendv_ps};
-        let (m, a, b): (__m128, __m128, __m128) = (cast(mask), cast(a), cast(b));
-        // SAFETY: `WIDE` is true only in code `dispatched!` compiled for AVX2, run only
-        // where the processor has it, and with it SSE4.1's `blendvps`.
-        return cast(unsafe { _mm_blendv_ps(b, a, m) });
-    }
-    mask.select(a, b)
-}

@@ -18,6 +18,7 @@ pub mod film;
 pub mod filter;
 mod graphics;
 pub mod jobs;
+mod lanes;
 pub mod library;
 pub mod micropolygons;
 mod objects;

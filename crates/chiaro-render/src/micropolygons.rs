@@ -4,10 +4,8 @@
 
 use chiaro_math::Point3;
 
-use wide::f32x4;
-
-use crate::cpu::pick;
-use crate::samples::{Fragment, Samples, LANES};
+use crate::lanes::{F8, LANES, M8};
+use crate::samples::{Fragment, Samples};
 
 /// A shaded grid ready to be sampled: its points in raster space (with camera depth), their
 /// colour and opacity, which micropolygons can be seen, and their raster bound.
@@ -100,7 +98,7 @@ impl ShadedGrid {
                 if columns.is_empty() || rows.is_empty() {
                     continue;
                 }
-                let quad = Quad::new(&corners);
+                let quad = Quad::<WIDE>::new(&corners);
                 // Colours and opacities are gathered at the first sample the micropolygon
                 // covers: most of those a scene hides cover none.
                 let mut shading: Option<Shading> = None;
@@ -121,8 +119,8 @@ impl ShadedGrid {
                     let end = cy * row + last.max(first);
                     let mut lane0 = cy * row + first;
                     while lane0 < end {
-                        let (x, y, nearest) = samples.lanes(lane0);
-                        let hits = quad.hits::<WIDE>(x, y, nearest);
+                        let (x, y, nearest) = samples.lanes::<WIDE>(lane0);
+                        let hits = quad.hits(x, y, nearest);
                         let valid = (1u32 << (end - lane0).min(LANES)) - 1;
                         let mut bits = hits.bits & valid;
                         if bits == 0 {
@@ -130,9 +128,10 @@ impl ShadedGrid {
                             continue;
                         }
                         let sh = shading.get_or_insert_with(|| Shading::new(self, &k));
-                        let colours = sh.colours::<WIDE>(&hits);
+                        let colours = sh.colours(&hits);
                         if sh.opaque && plain && !self.matte {
-                            let valid = FIRST_LANES.simd_lt(f32x4::splat((end - lane0) as f32));
+                            let valid =
+                                F8::from_array(FIRST_LANES).lt(F8::splat((end - lane0) as f32));
                             samples.cover::<WIDE>(lane0, hits.hit & valid, hits.z, colours);
                             lane0 += LANES;
                             continue;
@@ -147,7 +146,7 @@ impl ShadedGrid {
                             let t = (hits.second >> q) as usize & 1;
                             let (z, l0, l1) = (zs[q], l0s[q], l1s[q]);
                             let color = [colours[0][q], colours[1][q], colours[2][q]];
-                            let weights = Quad::weights(t, l0, l1);
+                            let weights = corner_weights(t, l0, l1);
                             let f = Fragment {
                                 z,
                                 color: if self.matte { [0.0; 3] } else { color },
@@ -224,18 +223,19 @@ impl Shading {
 
     /// The colour at each of `LANES` points `hits` found, per channel.
     #[inline(always)]
-    fn colours<const WIDE: bool>(&self, hits: &Hits) -> [f32x4; 3] {
+    fn colours<const WIDE: bool>(&self, hits: &Hits<WIDE>) -> [F8<WIDE>; 3] {
         let [[b0, da0, db0], [b1, da1, db1]] = &self.planes;
-        let plane = |a: f32, b: f32| pick::<WIDE>(hits.first, f32x4::splat(a), f32x4::splat(b));
-        let channel = |i: usize| {
-            let (b, da, db) = (
-                plane(b0[i], b1[i]),
-                plane(da0[i], da1[i]),
-                plane(db0[i], db1[i]),
-            );
-            b + da * hits.l0 + db * hits.l1
-        };
-        [channel(0), channel(1), channel(2)]
+        // A loop rather than a closure per channel: a closure is compiled without the AVX2
+        // copy's features, and so were the lane operations it called.
+        let mut out = [F8::splat(0.0); 3];
+        for (i, c) in out.iter_mut().enumerate() {
+            let first = hits.first;
+            let b = first.pick(F8::splat(b0[i]), F8::splat(b1[i]));
+            let da = first.pick(F8::splat(da0[i]), F8::splat(da1[i]));
+            let db = first.pick(F8::splat(db0[i]), F8::splat(db1[i]));
+            *c = b + da * hits.l0 + db * hits.l1;
+        }
+        out
     }
 
     /// The opacity at a point of the given corner weights (the first corner's where the
@@ -253,7 +253,7 @@ impl Shading {
 }
 
 /// Each lane's place among `LANES`, to tell those past the end of a row of cells.
-const FIRST_LANES: f32x4 = f32x4::from_array([0.0, 1.0, 2.0, 3.0]);
+const FIRST_LANES: [f32; LANES] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
 
 /// Cells a micropolygon's bound must span before its outline is worked out to skip those
 /// outside it: for one about a pixel in size (a few dozen cells) testing every cell of the
@@ -333,17 +333,17 @@ impl Outline {
 /// in lanes as they are worked out: gathered from memory written a moment before, they
 /// stalled the loads of the first test of each micropolygon.
 #[derive(Clone, Copy)]
-struct Triangle {
-    cx: f32x4,
-    cy: f32x4,
-    m: [f32x4; 4],
+struct Triangle<const WIDE: bool> {
+    cx: F8<WIDE>,
+    cy: F8<WIDE>,
+    m: [F8<WIDE>; 4],
 }
 
-impl Triangle {
-    fn new(a: Point3, b: Point3, c: Point3) -> Triangle {
+impl<const WIDE: bool> Triangle<WIDE> {
+    fn new(a: Point3, b: Point3, c: Point3) -> Self {
         let d = (b.y - c.y) * (a.x - c.x) + (c.x - b.x) * (a.y - c.y);
         let inv = if d.abs() < 1e-12 { f32::NAN } else { 1.0 / d };
-        let splat = f32x4::splat;
+        let splat = F8::splat;
         Triangle {
             cx: splat(c.x),
             cy: splat(c.y),
@@ -359,32 +359,28 @@ impl Triangle {
     /// The first two barycentric weights of `LANES` points, and which are inside (edges
     /// included).
     #[inline(always)]
-    fn lanes(&self, x: f32x4, y: f32x4) -> (f32x4, f32x4, f32x4) {
+    fn lanes(&self, x: F8<WIDE>, y: F8<WIDE>) -> (F8<WIDE>, F8<WIDE>, M8<WIDE>) {
         let (dx, dy) = (x - self.cx, y - self.cy);
         let l0 = self.m[0] * dx + self.m[1] * dy;
         let l1 = self.m[2] * dx + self.m[3] * dy;
-        let l2 = f32x4::splat(1.0) - l0 - l1;
-        let zero = f32x4::splat(0.0);
-        (
-            l0,
-            l1,
-            l0.simd_ge(zero) & l1.simd_ge(zero) & l2.simd_ge(zero),
-        )
+        let l2 = F8::splat(1.0) - l0 - l1;
+        let zero = F8::splat(0.0);
+        (l0, l1, l0.ge(zero) & l1.ge(zero) & l2.ge(zero))
     }
 }
 
 /// What `Quad::hits` finds among `LANES` cells: the lanes covered nearer than the cell's
 /// nearest opaque surface, as a mask and a bit per lane, a bit per lane in the second triangle (a mask of those
 /// in the first), and per lane the depth and the triangle's first two weights.
-struct Hits {
-    hit: f32x4,
+struct Hits<const WIDE: bool> {
+    hit: M8<WIDE>,
     bits: u32,
     second: u32,
     /// The lanes in the first triangle, as a mask.
-    first: f32x4,
-    z: f32x4,
-    l0: f32x4,
-    l1: f32x4,
+    first: M8<WIDE>,
+    z: F8<WIDE>,
+    l0: F8<WIDE>,
+    l1: F8<WIDE>,
 }
 
 /// Values at a micropolygon's corners as planes over each of its triangles: the value at
@@ -413,19 +409,19 @@ impl Plane for [f32; 3] {
 
 /// A micropolygon (corners `0 1` along u, `2 3` the next row) as the triangles `0 1 3`
 /// and `0 3 2`.
-struct Quad {
-    triangles: [Triangle; 2],
+struct Quad<const WIDE: bool> {
+    triangles: [Triangle<WIDE>; 2],
     /// Depth as a plane over each triangle (`planes`), in lanes.
-    depth: [[f32x4; 3]; 2],
+    depth: [[F8<WIDE>; 3]; 2],
 }
 
 /// Each triangle's corners, in the order of its barycentric weights.
 const TRIANGLES: [[usize; 3]; 2] = [[0, 1, 3], [0, 3, 2]];
 
-impl Quad {
-    fn new(c: &[Point3; 4]) -> Quad {
+impl<const WIDE: bool> Quad<WIDE> {
+    fn new(c: &[Point3; 4]) -> Self {
         let z = planes(&[c[0].z, c[1].z, c[2].z, c[3].z]);
-        let lanes = |[b, da, db]: [f32; 3]| [f32x4::splat(b), f32x4::splat(da), f32x4::splat(db)];
+        let lanes = |[b, da, db]: [f32; 3]| [F8::splat(b), F8::splat(da), F8::splat(db)];
         Quad {
             triangles: [
                 Triangle::new(c[0], c[1], c[3]),
@@ -438,33 +434,35 @@ impl Quad {
     /// Which of `LANES` sample positions the quad covers nearer than their `nearest`
     /// depths: the first triangle a point is in gives its weights and depth.
     #[inline(always)]
-    fn hits<const WIDE: bool>(&self, x: f32x4, y: f32x4, nearest: f32x4) -> Hits {
+    fn hits(&self, x: F8<WIDE>, y: F8<WIDE>, nearest: F8<WIDE>) -> Hits<WIDE> {
         let (a0, a1, a_in) = self.triangles[0].lanes(x, y);
         let (b0, b1, b_in) = self.triangles[1].lanes(x, y);
         let b_in = b_in & !a_in;
-        let depth = |l0: f32x4, l1: f32x4, [b, da, db]: &[f32x4; 3]| *b + *da * l0 + *db * l1;
+        let depth =
+            |l0: F8<WIDE>, l1: F8<WIDE>, [b, da, db]: &[F8<WIDE>; 3]| *b + *da * l0 + *db * l1;
         let za = depth(a0, a1, &self.depth[0]);
         let zb = depth(b0, b1, &self.depth[1]);
-        let zs = pick::<WIDE>(a_in, za, zb);
-        let hit = (a_in | b_in) & zs.simd_lt(nearest);
+        let zs = a_in.pick(za, zb);
+        let hit = (a_in | b_in) & zs.lt(nearest);
         Hits {
             hit,
-            bits: hit.to_bitmask(),
-            second: b_in.to_bitmask(),
+            bits: hit.bits(),
+            second: b_in.bits(),
             first: a_in,
             z: zs,
-            l0: pick::<WIDE>(a_in, a0, b0),
-            l1: pick::<WIDE>(a_in, a1, b1),
+            l0: a_in.pick(a0, b0),
+            l1: a_in.pick(a1, b1),
         }
     }
+}
 
-    /// The weights of the four corners at a point `locate` found.
-    fn weights(t: usize, l0: f32, l1: f32) -> [f32; 4] {
-        let mut w = [0.0; 4];
-        let [a, b, c] = TRIANGLES[t];
-        (w[a], w[b], w[c]) = (l0, l1, 1.0 - l0 - l1);
-        w
-    }
+/// The weights of a micropolygon's four corners at a point in its triangle `t` with the
+/// triangle's first two weights `l0` and `l1` (as `Quad::hits` finds them).
+fn corner_weights(t: usize, l0: f32, l1: f32) -> [f32; 4] {
+    let mut w = [0.0; 4];
+    let [a, b, c] = TRIANGLES[t];
+    (w[a], w[b], w[c]) = (l0, l1, 1.0 - l0 - l1);
+    w
 }
 
 #[cfg(test)]
@@ -479,27 +477,29 @@ mod tests {
             Point3::new(0.0, 2.0, 3.0),
             Point3::new(2.0, 2.0, 4.0),
         ];
-        let quad = Quad::new(&c);
-        let (x, y) = ([0.5, 1.5, 1.0, 0.1], [0.2, 1.9, 1.0, 1.5]);
-        let hits = quad.hits::<false>(x.into(), y.into(), f32x4::splat(f32::INFINITY));
-        assert_eq!(hits.bits, 0b1111);
-        for q in 0..4 {
+        let quad = Quad::<false>::new(&c);
+        let x = F8::from_array([0.5, 1.5, 1.0, 0.1, 1.9, 0.3, 1.2, 0.7]);
+        let y = F8::from_array([0.2, 1.9, 1.0, 1.5, 0.1, 0.6, 1.7, 1.2]);
+        let hits = quad.hits(x, y, F8::splat(f32::INFINITY));
+        assert_eq!(hits.bits, 0xff);
+        for q in 0..LANES {
             let t = (hits.second >> q) as usize & 1;
-            let w = Quad::weights(t, hits.l0.to_array()[q], hits.l1.to_array()[q]);
+            let w = corner_weights(t, hits.l0.to_array()[q], hits.l1.to_array()[q]);
             let px: f32 = (0..4).map(|k| w[k] * c[k].x).sum();
             let py: f32 = (0..4).map(|k| w[k] * c[k].y).sum();
             let pz: f32 = (0..4).map(|k| w[k] * c[k].z).sum();
             assert!(
-                (px - x[q]).abs() < 1e-5
-                    && (py - y[q]).abs() < 1e-5
+                (px - x.to_array()[q]).abs() < 1e-5
+                    && (py - y.to_array()[q]).abs() < 1e-5
                     && (pz - hits.z.to_array()[q]).abs() < 1e-5
                     && (w.iter().sum::<f32>() - 1.0).abs() < 1e-5
             );
         }
         // Outside, and behind what the cells hold.
-        let (x, y) = ([2.5, -0.1, 1.0, 1.0], [1.0, 1.0, 1.0, 1.0]);
-        let nearest = f32x4::from_array([9.0, 9.0, 2.0, 9.0]);
-        let hits = quad.hits::<false>(x.into(), y.into(), nearest);
-        assert_eq!(hits.bits, 0b1000);
+        let x = F8::from_array([2.5, -0.1, 1.0, 1.0, 1.0, 0.5, 1.0, 2.1]);
+        let y = F8::from_array([1.0, 1.0, 1.0, 1.0, -0.2, 0.5, 1.0, 1.0]);
+        let nearest = F8::from_array([9.0, 9.0, 2.0, 9.0, 9.0, 9.0, 2.4, 9.0]);
+        let hits = quad.hits(x, y, nearest);
+        assert_eq!(hits.bits, 0b0010_1000);
     }
 }

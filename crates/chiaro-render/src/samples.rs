@@ -13,7 +13,7 @@
 
 use std::ops::Range;
 
-use wide::f32x4;
+use crate::lanes::{F8, LANES, M8};
 
 /// One surface seen at a sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,7 +55,7 @@ pub struct Samples {
     /// came through `add` (`kind` 1).
     opaque: Vec<Fragment>,
     /// The nearest opaque surface's colour, a plane per channel (with `LANES` more cells,
-    /// as `xs`), where `cover` stored it four cells at a time (`kind` 0): a surface
+    /// as `xs`), where `cover` stored it `LANES` cells at a time (`kind` 0): a surface
     /// without variables is only a depth and a colour.
     rgb: [Vec<f32>; 3],
     /// Which of the two holds a cell's opaque surface, as a float so `cover` stores it in
@@ -143,10 +143,6 @@ const NOTHING: Fragment = Fragment {
 
 /// Jittered patterns a pixel can take: enough that neighbouring pixels rarely repeat one.
 pub const PATTERNS: usize = 64;
-
-/// Cells the sampler tests at once, in one vector (`wide`, whose types keep to the
-/// instructions every x86-64 and AArch64 processor has).
-pub const LANES: usize = 4;
 
 /// A hash of a few numbers into [0, 1).
 fn hash(x: u64, y: u64, k: u64, axis: u64) -> f32 {
@@ -343,12 +339,9 @@ impl Samples {
     /// The raster positions and nearest opaque depths of the `LANES` cells from `cell`
     /// on (those past the rectangle's last cell are not cells).
     #[inline]
-    pub fn lanes(&self, cell: usize) -> (f32x4, f32x4, f32x4) {
-        let four = |v: &[f32]| {
-            let lanes: [f32; LANES] = v[cell..cell + LANES].try_into().expect("LANES cells");
-            f32x4::from_array(lanes)
-        };
-        (four(&self.xs), four(&self.ys), four(&self.depth))
+    pub fn lanes<const WIDE: bool>(&self, cell: usize) -> (F8<WIDE>, F8<WIDE>, F8<WIDE>) {
+        let at = |v: &[f32]| F8::load(&v[cell..]);
+        (at(&self.xs), at(&self.ys), at(&self.depth))
     }
 
     /// The pattern of pixel `(x, y)` (inside the rectangle).
@@ -474,25 +467,23 @@ impl Samples {
     pub fn cover<const WIDE: bool>(
         &mut self,
         cell: usize,
-        hit: f32x4,
-        z: f32x4,
-        colour: [f32x4; 3],
+        hit: M8<WIDE>,
+        z: F8<WIDE>,
+        colour: [F8<WIDE>; 3],
     ) {
-        let lanes = cell..cell + LANES;
-        let store = |plane: &mut [f32], value: f32x4| {
-            let old: [f32; LANES] = plane[lanes.clone()].try_into().expect("LANES cells");
-            let old = f32x4::from_array(old);
-            plane[lanes.clone()]
-                .copy_from_slice(&crate::cpu::pick::<WIDE>(hit, value, old).to_array());
+        let store = |plane: &mut [f32], value: F8<WIDE>| {
+            let lanes = &mut plane[cell..];
+            let old = F8::load(lanes);
+            hit.pick(value, old).store(lanes);
             old
         };
         let before = store(&mut self.depth, z);
-        let covered = (hit & before.simd_eq(f32x4::splat(f32::INFINITY))).to_bitmask();
+        let covered = (hit & before.eq(F8::splat(f32::INFINITY))).bits();
         self.uncovered = self.uncovered.saturating_sub(covered.count_ones() as usize);
         for (plane, value) in self.rgb.iter_mut().zip(colour) {
             store(plane, value);
         }
-        store(&mut self.kind, f32x4::splat(0.0));
+        store(&mut self.kind, F8::splat(0.0));
     }
 
     /// The nearest opaque surface at a cell (where its depth is finite).
