@@ -21,6 +21,12 @@ type Repr = std::arch::x86_64::__m256;
 #[cfg(not(target_arch = "x86_64"))]
 type Repr = f32x8;
 
+/// The processor's lanes at any address, for `F8::store`.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+#[repr(C, packed)]
+struct Unaligned(Repr);
+
 /// A number in each of `LANES` lanes.
 #[derive(Clone, Copy)]
 pub struct F8<const WIDE: bool>(Repr);
@@ -135,12 +141,15 @@ impl<const WIDE: bool> F8<WIDE> {
         choose!(F8(_mm256_loadu_ps(v.as_ptr())), F8::from_array(*v))
     }
 
-    /// Writes the lanes over the first `LANES` numbers of `v`.
+    /// Writes the lanes over the first `LANES` numbers of `v`. The AVX2 copy's store is
+    /// volatile: a plain one of lanes picked from what `v` held, the optimiser made a
+    /// masked store (`vmaskmovps`), which AMD's Zen 3 runs at one per dozen cycles, a
+    /// fifth of the time of `fbm_hd`'s sampling.
     #[inline(always)]
     pub fn store(self, v: &mut [f32]) {
         let v = &mut v[..LANES];
         choose!(
-            _mm256_storeu_ps(v.as_mut_ptr(), self.0),
+            std::ptr::write_volatile(v.as_mut_ptr().cast::<Unaligned>(), Unaligned(self.0)),
             v.copy_from_slice(&self.to_array())
         )
     }

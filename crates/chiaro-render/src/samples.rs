@@ -252,19 +252,23 @@ impl Samples {
             self.patterns
                 .extend((x0..x0 + width as isize).map(|x| Jitter::pattern(x, y)));
         }
-        // Row by row of cells, so no cell index needs a division.
-        let mut cells = self.xs.iter_mut().zip(self.ys.iter_mut());
-        for (py, line) in self.patterns.chunks_exact(width.max(1)).enumerate() {
+        // Row by row of cells, a pixel's `sx` cells of the row at a time: a cell's index
+        // needs no division, and the writes no bounds checks.
+        let row = width * sx;
+        let (xs, ys) = (&mut self.xs[..count], &mut self.ys[..count]);
+        let rows = xs
+            .chunks_exact_mut(row.max(1))
+            .zip(ys.chunks_exact_mut(row.max(1)));
+        for (cy, (xs, ys)) in rows.enumerate() {
+            let (py, j) = (cy / sy, cy % sy);
+            let line = &self.patterns[py * width..(py + 1) * width];
             let y = (y0 + py as isize) as f32;
-            for j in 0..sy {
-                for (px, &p) in line.iter().enumerate() {
-                    let x = (x0 + px as isize) as f32;
-                    let offsets = &self.jitter.offsets[(p * sy + j) * sx..(p * sy + j + 1) * sx];
-                    // Offsets first: `zip` asks its first iterator first, so no cell is
-                    // taken once the offsets run out.
-                    for ((ox, oy), (cx, cy)) in offsets.iter().zip(cells.by_ref()) {
-                        (*cx, *cy) = (x + ox, y + oy);
-                    }
+            let pixels = xs.chunks_exact_mut(sx).zip(ys.chunks_exact_mut(sx));
+            for (px, ((xs, ys), &p)) in pixels.zip(line).enumerate() {
+                let x = (x0 + px as isize) as f32;
+                let offsets = &self.jitter.offsets[(p * sy + j) * sx..][..sx];
+                for ((cx, cy), (ox, oy)) in xs.iter_mut().zip(ys.iter_mut()).zip(offsets) {
+                    (*cx, *cy) = (x + ox, y + oy);
                 }
             }
         }
