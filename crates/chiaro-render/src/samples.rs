@@ -552,29 +552,44 @@ impl Samples {
         colours.resize(count, [0.0; 4]);
         extra.clear();
         extra.resize(count * ch, 0.0);
-        // Every cell as its opaque surface shows it (the layered ones are done again
-        // below), in a loop without a branch but whether anything is there.
-        for (cell, (out, z)) in colours.iter_mut().zip(&self.depth).enumerate() {
-            if *z == f32::INFINITY {
-                *out = [0.0; 4];
-                continue;
-            }
-            if self.kind[cell] == 0.0 {
-                *out = [self.rgb[0][cell], self.rgb[1][cell], self.rgb[2][cell], 1.0];
-                continue;
-            }
-            let opaque = &self.opaque[cell];
-            let o = opaque.opacity;
-            *out = if opaque.matte {
+        // Every cell as a surface without variables shows it (`cover`'s): its colour,
+        // opaque, or nothing where no surface is; a loop without a branch, which the
+        // compiler vectorises. The cells `add` gave their opaque surface are done again
+        // after, eight at a time where any is, and the layered ones below.
+        let (r, g, b) = (
+            &self.rgb[0][..count],
+            &self.rgb[1][..count],
+            &self.rgb[2][..count],
+        );
+        let cells = colours.iter_mut().zip(&self.depth[..count]);
+        for ((((out, z), r), g), b) in cells.zip(r).zip(g).zip(b) {
+            *out = if *z == f32::INFINITY {
                 [0.0; 4]
             } else {
-                [
-                    opaque.color[0],
-                    opaque.color[1],
-                    opaque.color[2],
-                    (o[0] + o[1] + o[2]) / 3.0,
-                ]
+                [*r, *g, *b, 1.0]
             };
+        }
+        for (first, kinds) in (0..count).step_by(8).zip(self.kind[..count].chunks(8)) {
+            if kinds.iter().fold(true, |none, k| none & (*k == 0.0)) {
+                continue;
+            }
+            for (cell, k) in (first..).zip(kinds) {
+                if *k == 0.0 || self.depth[cell] == f32::INFINITY {
+                    continue;
+                }
+                let opaque = &self.opaque[cell];
+                let o = opaque.opacity;
+                colours[cell] = if opaque.matte {
+                    [0.0; 4]
+                } else {
+                    [
+                        opaque.color[0],
+                        opaque.color[1],
+                        opaque.color[2],
+                        (o[0] + o[1] + o[2]) / 3.0,
+                    ]
+                };
+            }
         }
         if ch > 0 {
             for (cell, z) in self.depth[..count].iter().enumerate() {
