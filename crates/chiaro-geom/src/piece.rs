@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use chiaro_math::{Bounds3, Point3, Vector3};
+use chiaro_math::{buffers, Bounds3, Point3, Vector3};
 
 use crate::bicubic::{weights, BasisMatrix};
 use crate::surface::{Factors, Surface};
@@ -85,6 +85,16 @@ pub struct Diced {
     pub dv: f32,
     /// Each primitive variable at each point: name, kind, floats per value, planes.
     pub vars: Vec<(String, Kind, usize, Vec<f32>)>,
+}
+
+impl Diced {
+    /// Gives the planes back for the next grid this thread dices (`buffers`).
+    pub fn recycle(self) {
+        [self.p, self.dpdu, self.dpdv, self.ng, self.u, self.v]
+            .into_iter()
+            .chain(self.vars.into_iter().map(|(_, _, _, values)| values))
+            .for_each(buffers::give);
+    }
 }
 
 impl Piece {
@@ -192,12 +202,12 @@ impl Piece {
         let mut d = Diced {
             nu,
             nv,
-            p: vec![0.0; 3 * n],
-            dpdu: vec![0.0; 3 * n],
-            dpdv: vec![0.0; 3 * n],
-            ng: vec![0.0; 3 * n],
-            u: vec![0.0; n],
-            v: vec![0.0; n],
+            p: buffers::zeros(3 * n),
+            dpdu: buffers::zeros(3 * n),
+            dpdv: buffers::zeros(3 * n),
+            ng: buffers::zeros(3 * n),
+            u: buffers::zeros(n),
+            v: buffers::zeros(n),
             du: (self.u[1] - self.u[0]) / (nu - 1) as f32,
             dv: (self.v[1] - self.v[0]) / (nv - 1) as f32,
             vars: Vec::new(),

@@ -2,6 +2,7 @@
 //! matrices (`p' = p · M`, RI spec §4.3), left-handed camera space, angles in degrees.
 
 mod bounds;
+pub mod buffers;
 pub mod color;
 mod matrix;
 mod vector;

@@ -5,7 +5,7 @@
 
 use chiaro_bytecode::Base;
 use chiaro_geom::{Diced, Kind};
-use chiaro_math::{Matrix4, Point3, Vector3};
+use chiaro_math::{buffers, Matrix4, Point3, Vector3};
 use chiaro_vm::{Grid, Input, Instance, LightQuery, LightSample, RendererServices, Report};
 
 use crate::aov::{width, Channel};
@@ -98,7 +98,7 @@ fn bind(run: &mut chiaro_vm::Run<'_>, name: &str, comps: usize, values: &[f32], 
 fn displaced_normals(p: &[f32], before: &[f32], nu: usize, nv: usize, rows: usize) -> Vec<f32> {
     let n = nu * nv;
     let at = |v: &[f32], i: usize| [v[i], v[n + i], v[2 * n + i]];
-    let mut out = before.to_vec();
+    let mut out = buffers::copy(before);
     for j in 0..nv {
         for i in 0..nu {
             let k = j * nu + i;
@@ -135,7 +135,7 @@ fn displaced_normals(p: &[f32], before: &[f32], nu: usize, nv: usize, rows: usiz
 /// A shader value as `comps` planes of `n` points: a varying value's planes, or a uniform
 /// value repeated (floats a value lacks are 0, extra ones dropped).
 fn planes_of(v: &[f32], layout: chiaro_vm::Layout, comps: usize, n: usize) -> Vec<f32> {
-    let mut out = vec![0.0; comps * n];
+    let mut out = buffers::zeros(comps * n);
     for k in 0..comps.min(layout.comps) {
         if layout.varying {
             out[k * n..(k + 1) * n].copy_from_slice(&v[k * n..(k + 1) * n]);
@@ -174,9 +174,16 @@ fn check_bound(disp: &Instance, before: &[f32], after: &[f32], bound: f32, repor
     }
 }
 
+/// `n` copies of `x`, in a spare buffer.
+fn filled(n: usize, x: f32) -> Vec<f32> {
+    let mut v = buffers::take(n);
+    v.fill(x);
+    v
+}
+
 /// Transforms the three planes of `v` by `f`.
 fn map_planes(v: &[f32], n: usize, f: impl Fn([f32; 3]) -> [f32; 3]) -> Vec<f32> {
-    let mut out = vec![0.0; 3 * n];
+    let mut out = buffers::take(3 * n);
     for i in 0..n {
         let r = f([v[i], v[n + i], v[2 * n + i]]);
         for k in 0..3 {
@@ -295,8 +302,8 @@ impl Hider<'_> {
                 let n = grid.nu * grid.nv;
                 let layout = Layout {
                     rows: grid.nv,
-                    du: vec![grid.du; n],
-                    dv: vec![grid.dv; n],
+                    du: filled(n, grid.du),
+                    dv: filled(n, grid.dv),
                     snaps,
                 };
                 (grid, layout)
@@ -306,7 +313,9 @@ impl Hider<'_> {
                 concat(&blocks)
             }
         };
-        self.shade::<WIDE>(prim, &grid, &layout, frame, report)
+        let shaded = self.shade::<WIDE>(prim, &grid, layout, frame, report);
+        grid.recycle();
+        shaded
     }
 
     /// Shades a diced grid; generic over the copy of `render` it is part of, so each has
@@ -316,7 +325,7 @@ impl Hider<'_> {
         &self,
         prim: &Primitive<'_>,
         d: &Diced,
-        layout: &Layout<'_>,
+        layout: Layout<'_>,
         frame: &mut dyn RendererServices,
         report: &mut Report,
     ) -> Option<ShadedGrid> {
@@ -337,18 +346,15 @@ impl Hider<'_> {
             let (a0, a1, a2, a3) = (tc[k], tc[2 + k], tc[4 + k], tc[6 + k]);
             (1.0 - v) * ((1.0 - u) * a0 + u * a1) + v * ((1.0 - u) * a2 + u * a3)
         };
-        let s: Vec<f32> = (0..n).map(|i| st(d.u[i], d.v[i], 0)).collect();
-        let t: Vec<f32> = (0..n).map(|i| st(d.u[i], d.v[i], 1)).collect();
-        let cs: Vec<f32> = a
-            .color
-            .iter()
-            .flat_map(|c| std::iter::repeat_n(*c, n))
-            .collect();
-        let os: Vec<f32> = a
-            .opacity
-            .iter()
-            .flat_map(|c| std::iter::repeat_n(*c, n))
-            .collect();
+        let (mut s, mut t) = (buffers::take(n), buffers::take(n));
+        for i in 0..n {
+            (s[i], t[i]) = (st(d.u[i], d.v[i], 0), st(d.u[i], d.v[i], 1));
+        }
+        let (mut cs, mut os) = (buffers::empty(), buffers::empty());
+        for (c, o) in a.color.iter().zip(&a.opacity) {
+            cs.extend(std::iter::repeat_n(*c, n));
+            os.extend(std::iter::repeat_n(*o, n));
+        }
         let vars: Vec<(&str, usize, Vec<f32>)> = d
             .vars
             .iter()
@@ -357,19 +363,19 @@ impl Hider<'_> {
                     Kind::Point => map_planes(values, n, |x| point(&m, x)),
                     Kind::Vector => map_planes(values, n, |x| vector(&m, x)),
                     Kind::Normal => map_planes(values, n, |x| vector(&normals, x)),
-                    Kind::Float | Kind::Color => values.clone(),
+                    Kind::Float | Kind::Color => buffers::copy(values),
                 };
                 (name.as_str(), *comps, values)
             })
             .collect();
-        let grid = Grid::blocks(
-            d.nu,
-            layout.rows,
-            d.nv / layout.rows.max(1),
-            layout.du.clone(),
-            layout.dv.clone(),
-        );
-        let (du, dv) = (&layout.du, &layout.dv);
+        let Layout {
+            rows,
+            du,
+            dv,
+            snaps,
+        } = layout;
+        let mut grid = Grid::blocks(d.nu, rows, d.nv / rows.max(1), du, dv);
+        let (du, dv) = (&grid.du, &grid.dv);
         let mut lit = Lit {
             lights: prim.lights,
             frame,
@@ -402,7 +408,7 @@ impl Hider<'_> {
             let _ = run.set_global("E", Input::Uniform(&[0.0, 0.0, 0.0]));
             run.set_space("object", m);
             run.execute(&grid, lit, report, None);
-            let out = |name: &str| run.get(name).map(|(_, v)| v.to_vec());
+            let out = |name: &str| run.get(name).map(|(_, v)| buffers::copy(v));
             let outputs: Vec<Option<Vec<f32>>> = wanted
                 .iter()
                 .map(|c| {
@@ -412,7 +418,7 @@ impl Hider<'_> {
                 .collect();
             (out("P"), out("N"), out("Ci"), out("Oi"), outputs)
         };
-        let (mut p, mut ng, mut shading_normal) = (p, ng.clone(), ng);
+        let (mut p, mut ng, mut shading_normal) = (p, buffers::copy(&ng), ng);
         // Displacement moves `P` (and sets `N`), or with "truedisplacement" 0 only turns `N`:
         // bump mapping, as BMRT and AIR do by default.
         if let Some(disp) = prim.displacement {
@@ -429,20 +435,25 @@ impl Hider<'_> {
                 ("t", &t),
                 ("Cs", &cs),
             ];
-            let (moved, turned, _, _, _) = shade(disp, &globals, &[], report, &mut lit);
+            let (moved, turned, ci, oi, _) = shade(disp, &globals, &[], report, &mut lit);
+            [ci, oi].into_iter().flatten().for_each(buffers::give);
             if let Some(nn) = turned {
-                shading_normal = nn;
+                buffers::give(std::mem::replace(&mut shading_normal, nn));
             }
-            if let (true, Some(moved)) = (a.displaces(), moved) {
-                check_bound(
-                    disp,
-                    &p,
-                    &moved,
-                    a.displacement_bound.0 * stretch(&m),
-                    report,
-                );
-                p = moved;
-                ng = displaced_normals(&p, &ng, d.nu, d.nv, layout.rows);
+            match (a.displaces(), moved) {
+                (true, Some(moved)) => {
+                    check_bound(
+                        disp,
+                        &p,
+                        &moved,
+                        a.displacement_bound.0 * stretch(&m),
+                        report,
+                    );
+                    buffers::give(std::mem::replace(&mut p, moved));
+                    let displaced = displaced_normals(&p, &ng, d.nu, d.nv, rows);
+                    buffers::give(std::mem::replace(&mut ng, displaced));
+                }
+                (_, moved) => moved.into_iter().for_each(buffers::give),
             }
         }
         let globals: [(&str, &[f32]); 14] = [
@@ -461,15 +472,24 @@ impl Hider<'_> {
             ("Ci", &cs),
             ("Oi", &os),
         ];
-        let (moved, _, ci, oi, outputs) =
+        let (moved, turned, ci, oi, outputs) =
             shade(prim.surface, &globals, self.channels, report, &mut lit);
-        let (mut ci, mut oi) = (ci.unwrap_or(cs.clone()), oi.unwrap_or(os.clone()));
+        turned.into_iter().for_each(buffers::give);
+        let (mut ci, mut oi) = (
+            ci.unwrap_or_else(|| buffers::copy(&cs)),
+            oi.unwrap_or_else(|| buffers::copy(&os)),
+        );
         if let Some(atmosphere) = &a.atmosphere {
             let at = moved.as_deref().unwrap_or(&p);
             let globals: [(&str, &[f32]); 4] = [("P", at), ("I", at), ("Ci", &ci), ("Oi", &oi)];
-            let (_, _, c, o, _) = shade(atmosphere, &globals, &[], report, &mut lit);
-            ci = c.unwrap_or(ci);
-            oi = o.unwrap_or(oi);
+            let (at, normal, c, o, _) = shade(atmosphere, &globals, &[], report, &mut lit);
+            [at, normal].into_iter().flatten().for_each(buffers::give);
+            if let Some(c) = c {
+                buffers::give(std::mem::replace(&mut ci, c));
+            }
+            if let Some(o) = o {
+                buffers::give(std::mem::replace(&mut oi, o));
+            }
         }
         report.merge(std::mem::take(&mut lit.report));
         // The displays' variables: the final colour and opacity, else what the surface
@@ -488,11 +508,23 @@ impl Hider<'_> {
             values.resize(c.comps * n, 0.0);
             aov.extend(values);
         }
-        let mut p = moved.unwrap_or(p);
-        stitch::apply(&mut p, d.nu, d.nv, layout.snaps);
-        let mut grid = self.finish::<WIDE>(d, layout.rows, (&p, &ng), (ci, oi), a);
-        grid.aov = aov;
-        grid.seen.iter().any(|s| *s).then_some(grid)
+        let mut p = match moved {
+            Some(moved) => {
+                buffers::give(p);
+                moved
+            }
+            None => p,
+        };
+        stitch::apply(&mut p, d.nu, d.nv, snaps);
+        let mut shaded = self.finish::<WIDE>(d, rows, (&p, &ng), (ci, oi), a);
+        shaded.aov = aov;
+        let spent = [p, ng, shading_normal, dpdu, dpdv, s, t, cs, os];
+        spent
+            .into_iter()
+            .chain(vars.into_iter().map(|(_, _, values)| values))
+            .chain([std::mem::take(&mut grid.du), std::mem::take(&mut grid.dv)])
+            .for_each(buffers::give);
+        shaded.seen.iter().any(|s| *s).then_some(shaded)
     }
 
     /// The grid in raster space, with the micropolygons that can be seen marked (none

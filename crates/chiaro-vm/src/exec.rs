@@ -8,13 +8,13 @@ use std::borrow::Cow;
 use chiaro_bytecode::{Inst, Reg};
 use chiaro_math::Matrix4;
 
-use crate::buffers;
 use crate::data::{Layout, Src, Strings};
 use crate::grid::Grid;
 use crate::lanes::Mask;
 use crate::load::Shader;
 use crate::report::{Report, Site};
 use crate::services::{LightSample, RendererServices};
+use chiaro_math::buffers;
 
 /// An open block.
 #[derive(Debug)]

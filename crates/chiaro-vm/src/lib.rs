@@ -23,7 +23,6 @@ macro_rules! reading {
     };
 }
 
-mod buffers;
 mod builtins;
 mod data;
 mod exec;

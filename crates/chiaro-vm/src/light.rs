@@ -7,13 +7,13 @@ use std::borrow::Cow;
 
 use chiaro_bytecode::{BinaryOp, LightLoop, Reg};
 
-use crate::buffers;
 use crate::data::Plane;
 use crate::exec::{global_source, Exec, Frame, LightSelect};
 use crate::lanes::Lanes;
 use crate::math::{dot, normalize, V3};
 use crate::ops::arithmetic;
 use crate::services::{Emission, LightQuery};
+use chiaro_math::buffers;
 
 /// Whether direction `d` lies within `angle` of `axis` (both at point `i`).
 fn inside(d: V3, axis: V3, angle: f32) -> bool {

@@ -8,7 +8,6 @@ use std::sync::Arc;
 use chiaro_bytecode::{Base, Reg};
 use chiaro_math::Matrix4;
 
-use crate::buffers;
 use crate::data::{broadcast, Layout, Strings};
 use crate::exec::Exec;
 use crate::grid::Grid;
@@ -17,6 +16,7 @@ use crate::load::Shader;
 use crate::report::{Report, Site};
 use crate::services::{Answer, Emission, LightParam, LightQuery, LightSample, RendererServices};
 use chiaro_diag::closest;
+use chiaro_math::buffers;
 
 /// Turns one loop may take by default: far beyond any pattern's octaves, near enough to
 /// stop a `while (1)` within seconds.

@@ -6,12 +6,12 @@
 
 use chiaro_bytecode::Reg;
 
-use crate::buffers;
 use crate::data::Plane;
 use crate::exec::Exec;
 use crate::lanes::Lanes;
 use crate::math::{dot, normalize, pow01, V3};
 use crate::services::{Emission, LightSample};
+use chiaro_math::buffers;
 
 /// The points a loop visits.
 fn points(lanes: Lanes<'_>) -> impl Iterator<Item = usize> + '_ {

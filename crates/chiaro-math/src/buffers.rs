@@ -1,10 +1,13 @@
-//! The float buffers runs on this thread have freed, for the next to fill: working planes
-//! of built-ins, copies of registers, parameters and globals given, and the planes a
-//! light hands its surface. A grid's buffers pass from shader to shader (a light's `L`
-//! ends in the surface's run), so the spares are the thread's rather than a shader's.
-//! Allocated afresh, the 3-plane buffers alone were a dozen trips through `malloc` and
-//! `free` per lit grid (too big for their fast path), a fifth of the instructions of a
-//! small grid's shading.
+//! The float buffers this thread has freed, for the next to fill: a grid's planes as
+//! they are diced, moved into camera space and handed to its shaders, and in the shading
+//! VM the working planes of built-ins, copies of registers, parameters and globals given,
+//! and the planes a light hands its surface. A grid's buffers pass from stage to stage
+//! (a light's `L` ends in the surface's run, a diced `P` in the shaded grid), so the
+//! spares are the thread's rather than one stage's. Allocated afresh, the 3-plane buffers
+//! of a grid of 17 × 17 points are too big for `malloc`'s fast path: in the VM alone they
+//! were a dozen trips through `malloc` and `free` per lit grid, a fifth of the
+//! instructions of a small grid's shading. Here because every crate that makes grids
+//! (`chiaro-geom`, `chiaro-vm`, `chiaro-render`) is built on this one.
 
 use std::cell::RefCell;
 
