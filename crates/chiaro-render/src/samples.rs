@@ -344,7 +344,8 @@ impl Samples {
     /// on (those past the rectangle's last cell are not cells).
     #[inline]
     pub fn lanes<const WIDE: bool>(&self, cell: usize) -> (F8<WIDE>, F8<WIDE>, F8<WIDE>) {
-        let at = |v: &[f32]| F8::load(&v[cell..]);
+        // Slices of exactly `LANES`, so the loads check nothing more.
+        let at = |v: &[f32]| F8::load(&v[cell..cell + LANES]);
         (at(&self.xs), at(&self.ys), at(&self.depth))
     }
 
@@ -476,7 +477,7 @@ impl Samples {
         colour: [F8<WIDE>; 3],
     ) {
         let store = |plane: &mut [f32], value: F8<WIDE>| {
-            let lanes = &mut plane[cell..];
+            let lanes = &mut plane[cell..cell + LANES];
             let old = F8::load(lanes);
             hit.pick(value, old).store(lanes);
             old
