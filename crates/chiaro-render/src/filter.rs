@@ -213,8 +213,10 @@ impl Spread {
                 }
             });
             if total != 0.0 {
+                // One slice, so the four channels are one vector add and divide.
+                let pixel: &mut [f32; 4] = (&mut out[at * 4..at * 4 + 4]).try_into().unwrap();
                 for q in 0..4 {
-                    out[at * 4 + q] = (sum[0][q] + sum[1][q]) / total;
+                    pixel[q] = (sum[0][q] + sum[1][q]) / total;
                 }
             }
         });
