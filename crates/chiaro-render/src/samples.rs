@@ -127,7 +127,10 @@ impl CellSpan {
         if hi < 0.0 {
             return 0..0;
         }
-        let (first, end) = (lo as usize, hi as usize + 1);
+        // Both are at least 0 here (a NaN took the bound's place), so through `i32`:
+        // a float to a 64-bit unsigned integer is twice the instructions, four times
+        // per micropolygon. One beyond `i32` saturates, past the last cell as it was.
+        let (first, end) = (lo as i32 as usize, hi as i32 as usize + 1);
         first..end.max(first)
     }
 }
