@@ -547,6 +547,17 @@ impl Hider<'_> {
                 self.camera.to_raster(Point3::new(q[0], q[1], q[2]))
             })
             .collect();
+        // Each point within the clipping range, and at a raster position (a displacement
+        // can make a point NaN or infinite): once per point, not once per corner.
+        let placed: Vec<bool> = raster
+            .iter()
+            .map(|c| {
+                c.z > self.camera.near
+                    && c.z <= self.camera.far
+                    && c.x.is_finite()
+                    && c.y.is_finite()
+            })
+            .collect();
         let mut seen = Vec::with_capacity((nu - 1) * (nv - 1));
         const NONE: [f32; 4] = [f32::MAX, f32::MAX, f32::MIN, f32::MIN];
         let mut bound = NONE;
@@ -563,15 +574,7 @@ impl Hider<'_> {
                     (j + 1) * nu + i,
                     (j + 1) * nu + i + 1,
                 ];
-                // Within the clipping range, and at a raster position (a displacement
-                // can make a point NaN or infinite).
-                let in_depth = k.iter().all(|x| {
-                    let c = raster[*x];
-                    c.z > self.camera.near
-                        && c.z <= self.camera.far
-                        && c.x.is_finite()
-                        && c.y.is_finite()
-                });
+                let in_depth = k.iter().all(|x| placed[*x]);
                 let facing = a.sides == Sides::Two || {
                     let (q, nn) = (at(p, k[0]), at(ng, k[0]));
                     q[0] * nn[0] + q[1] * nn[1] + q[2] * nn[2] <= 0.0
