@@ -8,7 +8,11 @@ use flate2::read::MultiGzDecoder;
 
 const GZIP_MAGIC: [u8; 2] = [0x1f, 0x8b];
 
-/// The RIB bytes of a file, and the gzip error that cut them short, if any.
+/// The RIB bytes of a file, and the gzip error that cut them short, if any. Out of line:
+/// the inflater's state takes some 50 KB of stack, which the reader (where this was
+/// inlined) held once for each nested `ReadArchive`, overflowing a 2 MB thread 64 levels
+/// down in a release build.
+#[inline(never)]
 pub(crate) fn decode(bytes: Vec<u8>) -> (Vec<u8>, Option<String>) {
     if !bytes.starts_with(&GZIP_MAGIC) {
         return (bytes, None);
