@@ -20,6 +20,7 @@ use crate::filter::Filter;
 use crate::jobs::Jobs;
 use crate::reyes::ShadedGrid;
 use crate::samples::{Jitter, Samples};
+use crate::unseen::Hides;
 
 /// What a frame's buckets need to know.
 #[derive(Clone, Copy, Debug)]
@@ -109,12 +110,13 @@ impl Shared {
 }
 
 /// The filtered pixels of the jobs over the crop window (rows of its width); `shade` dices
-/// and shades job number `j` when a bucket first needs it (at most once per job).
+/// and shades job number `j` when a bucket first needs it (at most once per job), told
+/// what that bucket hides (`unseen`).
 /// `progress` hears of each bucket done: how many are, of how many.
 pub fn render(
     jobs: &Jobs,
     frame: &Frame,
-    shade: &(dyn Fn(usize) -> Option<ShadedGrid> + Sync),
+    shade: &(dyn Fn(usize, Hides<'_>) -> Option<ShadedGrid> + Sync),
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
 ) -> Pixels {
     let size = frame.bucket.max(1);
@@ -223,6 +225,14 @@ pub fn render(
                 (by + bh) as f32 - 0.5 + hy,
             ];
             samples.reset([sx0, sy0, sw, sh], needed);
+            // The samples no other bucket's pixels reach: beyond the filter's reach from the
+            // neighbours' pixels.
+            let own = [
+                bx as f32 - 0.5 + hx,
+                by as f32 - 0.5 + hy,
+                (bx + bw) as f32 + 0.5 - hx,
+                (by + bh) as f32 + 0.5 - hy,
+            ];
             // Occlusion culling: a job is shaded and sampled only where what the bucket
             // holds opaque so far does not hide all of its rectangle (its grid's bound
             // once shaded). The bucket's `farthest` depth, a quicker first test, is worked
@@ -235,7 +245,16 @@ pub fn render(
                     (farthest, stale) = (samples.farthest(), false);
                 }
                 if job.near < farthest && !samples.hides(job.rect, job.near) {
-                    let grid = shared[*j].grid(|| shade(*j));
+                    let grid = shared[*j].grid(|| {
+                        let hides = |r: [f32; 4], near: f32| {
+                            r[0] > own[0]
+                                && r[1] > own[1]
+                                && r[2] < own[2]
+                                && r[3] < own[3]
+                                && samples.hides(r, near)
+                        };
+                        shade(*j, &hides)
+                    });
                     if let Some(grid) = grid.as_ref() {
                         if !samples.hides(grid.bound, grid.near) {
                             grid.sample(samples);

@@ -34,5 +34,6 @@ mod shine;
 pub mod state;
 pub mod stats;
 pub mod stitch;
+pub mod unseen;
 pub mod visibility;
 mod world;

@@ -16,6 +16,7 @@ use crate::plan::{stretch, Dice};
 use crate::shine::shine;
 use crate::state::{Attributes, Interpolation, Light, Sides};
 use crate::stitch::{self, Snap};
+use crate::unseen::{Hides, Placed};
 
 /// What a primitive brings to the hider besides its surface: the state it shades with.
 /// The faces of one mesh share it, so their small grids can shade together.
@@ -196,6 +197,12 @@ fn check_bound(disp: &Instance, before: &[f32], after: &[f32], bound: f32, repor
 }
 
 /// `n` copies of `x`, in a spare buffer.
+/// Whether a shader writes the global `name`.
+fn writes(instance: &Instance, name: &str) -> bool {
+    let program = instance.shader.program();
+    program.globals.iter().any(|g| g.name == name && g.written)
+}
+
 fn filled(n: usize, x: f32) -> Vec<f32> {
     let mut v = buffers::take(n);
     v.fill(x);
@@ -246,8 +253,9 @@ enum Stage<'a> {
 /// Where a grid is seen from.
 #[derive(Clone, Copy)]
 enum Eye<'a> {
-    /// The camera, at the origin of camera space.
-    Camera,
+    /// The camera, at the origin of camera space, and what the bucket asking for the grid
+    /// knows is hidden (`unseen`), where it was asked by one.
+    Camera(Option<Hides<'a>>),
     /// Rays, from each point's ray origin (3 planes).
     Rays(&'a [f32]),
 }
@@ -303,13 +311,16 @@ fn blocks(pieces: &[Piece]) -> (Diced, Layout<'static>) {
 impl Hider<'_> {
     crate::cpu::dispatched! {
         /// Dices and shades a job of a primitive; problems of its shaders go to `report`.
-        /// `None` when none of its micropolygons can be seen. The AVX2 copy takes a
-        /// quarter fewer instructions for the hider's own part (the grid moved into camera
-        /// and raster space, what can be seen marked); the shaders run alike in both.
+        /// `None` when none of its micropolygons can be seen; `hides` tells what the
+        /// bucket asking for it already hides (its rays are not cast there, `unseen`).
+        /// The AVX2 copy takes a quarter fewer instructions for the hider's own part (the
+        /// grid moved into camera and raster space, what can be seen marked); the shaders
+        /// run alike in both.
         pub fn render(
             &self,
             prim: &Primitive<'_>,
             dice: &Dice,
+            hides: Option<Hides<'_>>,
             frame: &mut dyn RendererServices,
             report: &mut Report,
         ) -> Option<ShadedGrid>
@@ -322,6 +333,7 @@ impl Hider<'_> {
         &self,
         prim: &Primitive<'_>,
         dice: &Dice,
+        hides: Option<Hides<'_>>,
         frame: &mut dyn RendererServices,
         report: &mut Report,
     ) -> Option<ShadedGrid> {
@@ -339,7 +351,7 @@ impl Hider<'_> {
             }
             Dice::Batch(pieces) => blocks(pieces),
         };
-        let shaded = self.shade::<WIDE>(prim, &grid, layout, frame, report);
+        let shaded = self.shade::<WIDE>(prim, (&grid, layout), hides, frame, report);
         grid.recycle();
         shaded
     }
@@ -351,8 +363,8 @@ impl Hider<'_> {
     fn shade<const WIDE: bool>(
         &self,
         prim: &Primitive<'_>,
-        d: &Diced,
-        layout: Layout<'_>,
+        (d, layout): (&Diced, Layout<'_>),
+        hides: Option<Hides<'_>>,
         frame: &mut dyn RendererServices,
         report: &mut Report,
     ) -> Option<ShadedGrid> {
@@ -367,7 +379,7 @@ impl Hider<'_> {
             prim,
             d,
             layout,
-            Stage::Shaded(Eye::Camera, self.channels),
+            Stage::Shaded(Eye::Camera(hides), self.channels),
             frame,
             report,
         );
@@ -472,7 +484,12 @@ impl Hider<'_> {
                 (name.as_str(), *comps, values)
             })
             .collect();
-        let Layout { rows, du, dv, .. } = layout;
+        let Layout {
+            rows,
+            du,
+            dv,
+            snaps,
+        } = layout;
         let mut grid = Grid::blocks(d.nu, rows, d.nv / rows.max(1), du, dv);
         let (du, dv) = (&grid.du, &grid.dv);
         let mut lit = Lit {
@@ -483,6 +500,7 @@ impl Hider<'_> {
         };
         // One shader of the primitive on the grid with `globals`, its variables and spaces.
         let shade = |instance: &Instance,
+                     grid: &Grid,
                      globals: &[(&str, &[f32])],
                      wanted: &[Channel],
                      report: &mut Report,
@@ -507,7 +525,7 @@ impl Hider<'_> {
             }
             let _ = run.set_global("E", Input::Uniform(&[0.0, 0.0, 0.0]));
             run.set_space("object", m);
-            run.execute(&grid, lit, report, None);
+            run.execute(grid, lit, report, None);
             let out = |name: &str| run.get(name).map(|(_, v)| buffers::copy(v));
             let outputs: Vec<Option<Vec<f32>>> = wanted
                 .iter()
@@ -535,7 +553,7 @@ impl Hider<'_> {
                 ("t", &t),
                 ("Cs", &cs),
             ];
-            let (moved, turned, ci, oi, _) = shade(disp, &globals, &[], report, &mut lit);
+            let (moved, turned, ci, oi, _) = shade(disp, &grid, &globals, &[], report, &mut lit);
             [ci, oi].into_iter().flatten().for_each(buffers::give);
             if let Some(nn) = turned {
                 buffers::give(std::mem::replace(&mut shading_normal, nn));
@@ -575,9 +593,22 @@ impl Hider<'_> {
             }
             Stage::Shaded(eye, channels) => (eye, channels),
         };
+        if let Eye::Camera(Some(hides)) = eye {
+            if crate::rays::casts_rays(prim) && !writes(prim.surface, "P") {
+                let placed = Placed {
+                    nu: d.nu,
+                    nv: d.nv,
+                    rows,
+                    p: &p,
+                    ng: &ng,
+                    stitched: !snaps.is_empty(),
+                };
+                grid.hidden = self.hidden_points(&placed, a, hides);
+            }
+        }
         // `I` runs from the eye, at the camera's origin, or from each ray's origin.
         let incident = match eye {
-            Eye::Camera => None,
+            Eye::Camera(_) => None,
             Eye::Rays(origins) => {
                 let mut i = buffers::take(3 * n);
                 for (k, x) in i.iter_mut().enumerate() {
@@ -603,7 +634,7 @@ impl Hider<'_> {
             ("Oi", &os),
         ];
         let (moved, turned, ci, oi, outputs) =
-            shade(prim.surface, &globals, channels, report, &mut lit);
+            shade(prim.surface, &grid, &globals, channels, report, &mut lit);
         turned.into_iter().for_each(buffers::give);
         let (mut ci, mut oi) = (
             ci.unwrap_or_else(|| buffers::copy(&cs)),
@@ -617,7 +648,7 @@ impl Hider<'_> {
                 ("Ci", &ci),
                 ("Oi", &oi),
             ];
-            let (at, normal, c, o, _) = shade(atmosphere, &globals, &[], report, &mut lit);
+            let (at, normal, c, o, _) = shade(atmosphere, &grid, &globals, &[], report, &mut lit);
             [at, normal].into_iter().flatten().for_each(buffers::give);
             if let Some(c) = c {
                 buffers::give(std::mem::replace(&mut ci, c));
@@ -660,6 +691,55 @@ impl Hider<'_> {
         Surfaced { p, ng, ci, oi, aov }
     }
 
+    /// The grid's `n` points (3 planes of camera space) in raster space, and whether each
+    /// lies within the clipping range at a raster position (a displacement can make a
+    /// point NaN or infinite): once per point, not once per corner.
+    pub(crate) fn rastered(&self, p: &[f32], n: usize) -> (Vec<Point3>, Vec<bool>) {
+        let raster: Vec<Point3> = (0..n)
+            .map(|i| {
+                self.camera
+                    .to_raster(Point3::new(p[i], p[n + i], p[2 * n + i]))
+            })
+            .collect();
+        let placed = raster
+            .iter()
+            .map(|c| {
+                c.z > self.camera.near
+                    && c.z <= self.camera.far
+                    && c.x.is_finite()
+                    && c.y.is_finite()
+            })
+            .collect();
+        (raster, placed)
+    }
+
+    /// Whether the micropolygon of corners `k` can be seen at all: its corners placed
+    /// (`rastered`), facing the eye on a one-sided surface, and not beyond a clipping
+    /// plane; `p` and `ng` are the grid's points and normals in camera space.
+    pub(crate) fn could_show(
+        &self,
+        k: [usize; 4],
+        placed: &[bool],
+        (p, ng): (&[f32], &[f32]),
+        a: &Attributes,
+    ) -> bool {
+        let n = placed.len();
+        let at = |v: &[f32], i: usize| [v[i], v[n + i], v[2 * n + i]];
+        let in_depth = k.iter().all(|x| placed[*x]);
+        let facing = a.sides == Sides::Two || {
+            let (q, nn) = (at(p, k[0]), at(ng, k[0]));
+            q[0] * nn[0] + q[1] * nn[1] + q[2] * nn[2] <= 0.0
+        };
+        let kept = self.camera.clipping_planes.is_empty() || {
+            let c = k.iter().fold([0.0f32; 3], |a, x| {
+                let q = at(p, *x);
+                [a[0] + q[0] / 4.0, a[1] + q[1] / 4.0, a[2] + q[2] / 4.0]
+            });
+            !self.camera.clipped(Point3::new(c[0], c[1], c[2]))
+        };
+        in_depth && facing && kept
+    }
+
     /// The grid in raster space, with the micropolygons that can be seen marked (none
     /// joins two blocks of `rows` rows). Generic as `shade` is.
     #[inline(always)]
@@ -672,25 +752,7 @@ impl Hider<'_> {
         a: &Attributes,
     ) -> ShadedGrid {
         let (nu, nv) = (d.nu, d.nv);
-        let n = nu * nv;
-        let at = |v: &[f32], i: usize| [v[i], v[n + i], v[2 * n + i]];
-        let raster: Vec<Point3> = (0..n)
-            .map(|i| {
-                let q = at(p, i);
-                self.camera.to_raster(Point3::new(q[0], q[1], q[2]))
-            })
-            .collect();
-        // Each point within the clipping range, and at a raster position (a displacement
-        // can make a point NaN or infinite): once per point, not once per corner.
-        let placed: Vec<bool> = raster
-            .iter()
-            .map(|c| {
-                c.z > self.camera.near
-                    && c.z <= self.camera.far
-                    && c.x.is_finite()
-                    && c.y.is_finite()
-            })
-            .collect();
+        let (raster, placed) = self.rastered(p, nu * nv);
         let mut seen = Vec::with_capacity((nu - 1) * (nv - 1));
         const NONE: [f32; 4] = [f32::MAX, f32::MAX, f32::MIN, f32::MIN];
         let mut bound = NONE;
@@ -707,19 +769,7 @@ impl Hider<'_> {
                     (j + 1) * nu + i,
                     (j + 1) * nu + i + 1,
                 ];
-                let in_depth = k.iter().all(|x| placed[*x]);
-                let facing = a.sides == Sides::Two || {
-                    let (q, nn) = (at(p, k[0]), at(ng, k[0]));
-                    q[0] * nn[0] + q[1] * nn[1] + q[2] * nn[2] <= 0.0
-                };
-                let kept = self.camera.clipping_planes.is_empty() || {
-                    let c = k.iter().fold([0.0f32; 3], |a, x| {
-                        let q = at(p, *x);
-                        [a[0] + q[0] / 4.0, a[1] + q[1] / 4.0, a[2] + q[2] / 4.0]
-                    });
-                    !self.camera.clipped(Point3::new(c[0], c[1], c[2]))
-                };
-                let visible = in_depth && facing && kept && (j + 1) % rows != 0;
+                let visible = (j + 1) % rows != 0 && self.could_show(k, &placed, (p, ng), a);
                 if visible {
                     for x in k {
                         let c = raster[x];

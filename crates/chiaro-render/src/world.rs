@@ -24,6 +24,7 @@ use crate::reyes::{Hider, Primitive, ShadedGrid};
 use crate::scene::{flush, FrameServices, Renderer};
 use crate::state::Light;
 use crate::stats::FrameStats;
+use crate::unseen::Hides;
 
 /// Faces of one request planned by one task: enough to fill many grids with the faces that
 /// dice to one micropolygon, few enough for both threads to share a mesh.
@@ -295,7 +296,7 @@ impl Renderer {
             AtomicUsize::new(0),
         );
         let nanos = AtomicU64::new(0);
-        let shade = |j: usize| -> Option<ShadedGrid> {
+        let shade = |j: usize, hides: Hides<'_>| -> Option<ShadedGrid> {
             let begun = Instant::now();
             let job = &jobs[j];
             let mut report = Report::new();
@@ -315,7 +316,15 @@ impl Renderer {
                 }),
                 report: Report::new(),
             };
-            let grid = hider.render(&prims[job.prim], &job.dice, &mut services, &mut report);
+            // Without rays, nothing is left undone where the bucket hides the grid.
+            let hides = rays.is_some().then_some(hides);
+            let grid = hider.render(
+                &prims[job.prim],
+                &job.dice,
+                hides,
+                &mut services,
+                &mut report,
+            );
             report.merge(std::mem::take(&mut services.report));
             if !report.is_empty() || !services.printed.is_empty() {
                 outcomes

@@ -17,6 +17,11 @@ pub struct Grid {
     /// Rows in each block of the grid (`nv` for a grid of one block): differences along
     /// `v` stay inside a block.
     pub block_rows: usize,
+    /// The points whose results nothing will see, by point (empty: none known), as the
+    /// hider knows them before shading (behind what the bucket already holds): the code
+    /// runs there as anywhere, but a renderer call may leave its costly work undone
+    /// there (rays are not cast).
+    pub hidden: Vec<bool>,
 }
 
 impl Grid {
@@ -29,6 +34,7 @@ impl Grid {
             du: vec![du; n],
             dv: vec![dv; n],
             block_rows: nv,
+            hidden: Vec::new(),
         }
     }
 
@@ -41,6 +47,7 @@ impl Grid {
             du,
             dv,
             block_rows: rows.max(1),
+            hidden: Vec::new(),
         }
     }
 

@@ -1005,6 +1005,53 @@ fn gather_gives_the_same_bits_with_one_thread_and_two() {
     same_bits_with_one_thread_and_two("rays/gather", "gather.tif", "gather-threads");
 }
 
+/// A frame's count of a `--stats` line's first number (`"shaded points"`, `"rays"`).
+fn counted(stats: &str, frame: usize, line: &str) -> f64 {
+    let frame = stats
+        .split("frame ")
+        .find(|f| f.starts_with(&format!("{frame}:")))
+        .unwrap_or_else(|| panic!("no frame {frame} in {stats}"));
+    let at = frame
+        .lines()
+        .find_map(|l| l.trim().strip_prefix(line))
+        .unwrap_or_else(|| panic!("no {line} in {frame}"));
+    at.split_whitespace().next().unwrap().parse().unwrap()
+}
+
+/// Rays are cast only from points something may see (`testsuite/rays/hidden`): a mirror
+/// sphere's far half is shaded, as REYES shades whole grids, but its rays are not cast.
+/// In one bucket, the near half and a ring along the outline cast rays, 0.6 of the points;
+/// the hider's knowing so changes no pixel: the picture is the same in buckets of 16
+/// pixels (where a grid is shaded by the first bucket asking, knowing only its own part),
+/// and at the sphere's centre it is the sky straight behind the camera.
+#[test]
+fn rays_are_cast_only_from_points_something_may_see() {
+    let (out, _, stats) = run_with("rays/hidden", "rays-hidden", &["--stats"], &[]);
+    let (points, rays) = (
+        counted(&stats, 1, "shaded points"),
+        counted(&stats, 1, "rays"),
+    );
+    assert!(
+        rays > 0.45 * points && rays < 0.65 * points,
+        "{rays} rays from {points} points"
+    );
+    assert!(counted(&stats, 2, "rays") < points);
+    let one = read_float_tiff(&out.join("hidden.tif"));
+    let many = read_float_tiff(&out.join("buckets.tif"));
+    assert!(one.px == many.px, "the bucket size changed the picture");
+    // The ray from the sphere's nearest point goes back along the view, to the sky at
+    // (0, 0, -20): "where" colours it (0.5, 0, 0.25).
+    let centre = one.px[24 * 64 + 32];
+    for (k, want) in [0.5, 0.0, 0.25].into_iter().enumerate() {
+        assert!((centre[k] - want).abs() < 0.03, "centre {centre:?}");
+    }
+}
+
+#[test]
+fn rays_from_hidden_points_leave_the_same_bits_with_one_thread_and_two() {
+    same_bits_with_one_thread_and_two("rays/hidden", "buckets.tif", "hidden-threads");
+}
+
 /// Surfaces whose shadows take their opacity (`"transmission" "Os"`) let one less their
 /// `Opacity` of the light through, colour by colour and surface after surface
 /// (`testsuite/rays/filtered`): a pixel wholly inside a shadow gets the unshadowed light

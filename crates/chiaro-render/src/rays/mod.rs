@@ -193,6 +193,23 @@ pub(crate) fn called(prims: &[Primitive<'_>], function: &str) -> bool {
     })
 }
 
+/// The built-ins that cast rays from the points they are called at, which leave them
+/// uncast where no sample sees the point (`unseen`).
+const CASTING: [&str; 5] = [
+    "trace",
+    "transmission",
+    "visibility",
+    "environment",
+    "shadow",
+];
+
+/// Whether the shaders of a primitive's grids may cast rays from its points.
+pub(crate) fn casts_rays(prim: &Primitive<'_>) -> bool {
+    CASTING
+        .iter()
+        .any(|f| called(std::slice::from_ref(prim), f))
+}
+
 /// The rays that meet a primitive.
 fn mask(prim: &Primitive<'_>) -> u32 {
     let rays = prim.attributes.rays;

@@ -17,7 +17,7 @@ use std::sync::atomic::Ordering::Relaxed;
 use chiaro_bvh::{Hit, Ray};
 use chiaro_geom::Piece;
 use chiaro_math::buffers;
-use chiaro_vm::{Lanes, Layout, RendererCall, Report, Src};
+use chiaro_vm::{Grid, Lanes, Layout, RendererCall, Report, Src};
 
 use super::{RayObject, RayScene};
 use crate::aov::Channel;
@@ -173,8 +173,15 @@ pub(super) fn visited(lanes: Lanes<'_>) -> Vec<usize> {
     }
 }
 
+/// Whether no sample will see the results at `lane` (`Grid::hidden`): its rays are not
+/// cast.
+fn hidden(grid: &Grid, lane: usize) -> bool {
+    grid.hidden.get(lane).copied().unwrap_or(false)
+}
+
 impl Tracer<'_> {
-    /// Answers `trace(P, R)` into the call's colour result.
+    /// Answers `trace(P, R)` into the call's colour result: black at the points no sample
+    /// sees.
     pub(crate) fn trace(&self, call: &mut RendererCall<'_>, frame: &mut FrameServices<'_>) {
         let n = call.grid.len();
         let lanes = visited(call.lanes);
@@ -196,6 +203,10 @@ impl Tracer<'_> {
         if !self.may_cast() {
             return;
         }
+        let lanes: Vec<usize> = lanes
+            .into_iter()
+            .filter(|&i| !hidden(call.grid, i))
+            .collect();
         // A neighbour casts its own ray only when its hit does not run here.
         let active = |i: usize| lanes.binary_search(&i).is_ok();
         let (casting, following): (Vec<usize>, Vec<usize>) = match self.leads {
@@ -254,7 +265,8 @@ impl Tracer<'_> {
         }
     }
 
-    /// Answers `transmission(Psrc, Pdst)` into the call's colour result.
+    /// Answers `transmission(Psrc, Pdst)` into the call's colour result: unshadowed at the
+    /// points no sample sees.
     pub(crate) fn transmission(&self, call: &mut RendererCall<'_>) {
         let n = call.grid.len();
         let lanes = visited(call.lanes);
@@ -276,7 +288,7 @@ impl Tracer<'_> {
             let bias = reach.bias(lane, attribute);
             // Neither end's own surface shadows the segment: it is shortened by the bias
             // at both. Past `"maxdist"` nothing shadows it.
-            let light = if length <= 2.0 * bias || !length.is_finite() {
+            let light = if length <= 2.0 * bias || !length.is_finite() || hidden(call.grid, lane) {
                 [1.0; 3]
             } else {
                 cast += 1;

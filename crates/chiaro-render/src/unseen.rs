@@ -1,0 +1,95 @@
+//! The points of a camera grid that no sample will see, known before its surface shader
+//! runs, so that its rays are cast only where they can change the picture. REYES shades a
+//! whole grid, and a grid is mostly where it is diced: the far side of a sphere, a sphere
+//! behind another. Shading them costs what shading does, but their rays cost more: on
+//! `rays_hd` (49 mirror spheres) seven of every ten reflection rays from the camera's grids
+//! left from points nothing saw.
+//!
+//! A micropolygon is hidden when the hider would never sample it (behind the eye, facing
+//! away on a one-sided surface, between two blocks), or when the bucket that asked for the
+//! grid already holds something opaque nearer than it over all of its samples there, and no
+//! other bucket's pixels reach those samples (what a bucket holds only ever comes nearer,
+//! so what is hidden there stays hidden; another bucket's samples are not known yet). A
+//! point is hidden when no micropolygon within one point of it is seen: a derivative
+//! taken at a point that is seen reads its neighbours, which are then shaded in full.
+//!
+//! The picture is the same whichever bucket shades a grid first (a point one bucket finds
+//! hidden is seen by no bucket), so it stays the same at any thread count; the count of
+//! rays cast is what changes.
+
+use chiaro_math::Point3;
+
+use crate::reyes::Hider;
+use crate::state::Attributes;
+
+/// Whether the bucket asking for a grid can tell that nothing at a raster rectangle
+/// (`[x0, y0, x1, y1]`) nearer than a depth will be seen.
+pub type Hides<'a> = &'a dyn Fn([f32; 4], f32) -> bool;
+
+/// A camera grid as it stands before its surface shader runs: `nu × nv` points in blocks of
+/// `rows` rows, where they end up in camera space and their oriented geometric normals (3
+/// planes each), and whether its edges are still to be stitched to coarser neighbours
+/// (which moves their points).
+pub(crate) struct Placed<'a> {
+    pub nu: usize,
+    pub nv: usize,
+    pub rows: usize,
+    pub p: &'a [f32],
+    pub ng: &'a [f32],
+    pub stitched: bool,
+}
+
+impl Hider<'_> {
+    /// The grid's hidden points, by point (see the module's doc).
+    pub(crate) fn hidden_points(
+        &self,
+        g: &Placed<'_>,
+        a: &Attributes,
+        hides: Hides<'_>,
+    ) -> Vec<bool> {
+        let (nu, nv) = (g.nu, g.nv);
+        let (raster, placed) = self.rastered(g.p, nu * nv);
+        let mut seen = vec![false; nu * nv];
+        for j in 0..nv.saturating_sub(1) {
+            for i in 0..nu.saturating_sub(1) {
+                let k = [
+                    j * nu + i,
+                    j * nu + i + 1,
+                    (j + 1) * nu + i,
+                    (j + 1) * nu + i + 1,
+                ];
+                let edge = i == 0 || j == 0 || i + 2 == nu || j + 2 == nv;
+                let shown = if g.stitched && edge {
+                    true
+                } else {
+                    (j + 1) % g.rows != 0
+                        && self.could_show(k, &placed, (g.p, g.ng), a)
+                        && !hides(bound(k.map(|x| raster[x])), nearest(k.map(|x| raster[x])))
+                };
+                if shown {
+                    k.iter().for_each(|x| seen[*x] = true);
+                }
+            }
+        }
+        (0..nu * nv)
+            .map(|k| {
+                let (i, j) = (k % nu, k / nu);
+                let near = |a: usize, n: usize| a.saturating_sub(1)..(a + 2).min(n);
+                !near(j, nv).any(|y| near(i, nu).any(|x| seen[y * nu + x]))
+            })
+            .collect()
+    }
+}
+
+/// The raster rectangle around four points.
+fn bound(c: [Point3; 4]) -> [f32; 4] {
+    c.iter()
+        .fold([f32::MAX, f32::MAX, f32::MIN, f32::MIN], |r, p| {
+            [r[0].min(p.x), r[1].min(p.y), r[2].max(p.x), r[3].max(p.y)]
+        })
+}
+
+/// The nearest depth of four points.
+fn nearest(c: [Point3; 4]) -> f32 {
+    c.iter().map(|p| p.z).fold(f32::INFINITY, f32::min)
+}
