@@ -1,9 +1,13 @@
 //! The points of a camera grid that no sample will see, known before its surface shader
 //! runs, so that its rays are cast only where they can change the picture. REYES shades a
-//! whole grid, and a grid is mostly where it is diced: the far side of a sphere, a sphere
-//! behind another. Shading them costs what shading does, but their rays cost more: on
-//! `rays_hd` (49 mirror spheres) seven of every ten reflection rays from the camera's grids
-//! left from points nothing saw.
+//! whole grid, wherever it is hidden: the far side of a sphere, a sphere behind another.
+//! Shading them costs what shading does, but their rays cost more.
+//!
+//! What this finds is limited by when a grid is shaded: by the first bucket that needs it,
+//! which knows its own samples only. Of the 704,000 micropolygons of `rays_hd`'s mirror
+//! spheres (49 of them, 1280 × 720, buckets of 32), about three in four are hidden and a
+//! seventh are found so: the camera's grids cast 713,000 rays where they cast 841,000. In
+//! one bucket, a lone sphere's far half is found hidden all but its outline.
 //!
 //! A micropolygon is hidden when the hider would never sample it (behind the eye, facing
 //! away on a one-sided surface, between two blocks), or when the bucket that asked for the
