@@ -5,9 +5,10 @@
 //!
 //! What this finds is limited by when a grid is shaded: by the first bucket that needs it,
 //! which knows its own samples only. Of the 704,000 micropolygons of `rays_hd`'s mirror
-//! spheres (49 of them, 1280 × 720, buckets of 32), about three in four are hidden and a
-//! seventh are found so: the camera's grids cast 713,000 rays where they cast 841,000. In
-//! one bucket, a lone sphere's far half is found hidden all but its outline.
+//! spheres (49 of them, 1280 × 720, buckets of 32), more than half are hidden (the spheres
+//! cover 300,000 pixels) and a seventh are found so: the camera's grids cast 713,000 rays
+//! where they cast 841,000. In one bucket, a lone sphere's far half is found hidden all
+//! but its outline.
 //!
 //! A micropolygon is hidden when the hider would never sample it (behind the eye, facing
 //! away on a one-sided surface, between two blocks), or when the bucket that asked for the
