@@ -595,15 +595,18 @@ impl Hider<'_> {
         };
         if let Eye::Camera(Some(hides)) = eye {
             if crate::rays::casts_rays(prim) && !writes(prim.surface, "P") {
+                // Where the points will be sampled: stitched to coarser neighbours.
+                let mut stitched = buffers::copy(&p);
+                stitch::apply(&mut stitched, d.nu, d.nv, snaps);
                 let placed = Placed {
                     nu: d.nu,
                     nv: d.nv,
                     rows,
-                    p: &p,
+                    p: &stitched,
                     ng: &ng,
-                    stitched: !snaps.is_empty(),
                 };
                 grid.hidden = self.hidden_points(&placed, a, hides);
+                buffers::give(stitched);
             }
         }
         // `I` runs from the eye, at the camera's origin, or from each ray's origin.

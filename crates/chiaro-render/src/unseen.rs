@@ -6,9 +6,10 @@
 //! What this finds is limited by when a grid is shaded: by the first bucket that needs it,
 //! which knows its own samples only. Of the 704,000 micropolygons of `rays_hd`'s mirror
 //! spheres (49 of them, 1280 × 720, buckets of 32), more than half are hidden (the spheres
-//! cover 300,000 pixels) and a seventh are found so: the camera's grids cast 713,000 rays
-//! where they cast 841,000. In one bucket, a lone sphere's far half is found hidden all
-//! but its outline.
+//! cover 300,000 pixels); half lie beyond the samples of the bucket that shades them, and
+//! of the others a third are found hidden: the camera's grids cast 739,000 rays where they
+//! cast 841,000. In one bucket, a lone sphere's far half is found hidden all but its
+//! outline.
 //!
 //! A micropolygon is hidden when the hider would never sample it (behind the eye, facing
 //! away on a one-sided surface, between two blocks), or when the bucket that asked for the
@@ -32,16 +33,14 @@ use crate::state::Attributes;
 pub type Hides<'a> = &'a dyn Fn([f32; 4], f32) -> bool;
 
 /// A camera grid as it stands before its surface shader runs: `nu × nv` points in blocks of
-/// `rows` rows, where they end up in camera space and their oriented geometric normals (3
-/// planes each), and whether its edges are still to be stitched to coarser neighbours
-/// (which moves their points).
+/// `rows` rows, where they will be sampled in camera space (displaced, and stitched to
+/// coarser neighbours) and their oriented geometric normals (3 planes each).
 pub(crate) struct Placed<'a> {
     pub nu: usize,
     pub nv: usize,
     pub rows: usize,
     pub p: &'a [f32],
     pub ng: &'a [f32],
-    pub stitched: bool,
 }
 
 impl Hider<'_> {
@@ -63,14 +62,10 @@ impl Hider<'_> {
                     (j + 1) * nu + i,
                     (j + 1) * nu + i + 1,
                 ];
-                let edge = i == 0 || j == 0 || i + 2 == nu || j + 2 == nv;
-                let shown = if g.stitched && edge {
-                    true
-                } else {
-                    (j + 1) % g.rows != 0
-                        && self.could_show(k, &placed, (g.p, g.ng), a)
-                        && !hides(bound(k.map(|x| raster[x])), nearest(k.map(|x| raster[x])))
-                };
+                let corners = k.map(|x| raster[x]);
+                let shown = (j + 1) % g.rows != 0
+                    && self.could_show(k, &placed, (g.p, g.ng), a)
+                    && !hides(bound(corners), nearest(corners));
                 if shown {
                     k.iter().for_each(|x| seen[*x] = true);
                 }
