@@ -154,22 +154,39 @@ impl TriangleRay {
                 }
             }
         }
+        // Which lanes hit within the range, in the four lanes at once (branch-free, so the
+        // compiler makes it vector instructions): most packets a ray tests it misses, and
+        // a lane at a time that took a branch per comparison.
+        let det: [f32; 4] = std::array::from_fn(|i| u[i] + v[i] + w[i]);
+        let t: [f32; 4] = std::array::from_fn(|i| u[i] * az[i] + v[i] * bz[i] + w[i] * cz[i]);
+        let met: [bool; 4] = std::array::from_fn(|i| {
+            let outside = ((u[i] < 0.0) | (v[i] < 0.0) | (w[i] < 0.0))
+                & ((u[i] > 0.0) | (v[i] > 0.0) | (w[i] > 0.0));
+            let (t_signed, det_abs) = if det[i] < 0.0 {
+                (-t[i], -det[i])
+            } else {
+                (t[i], det[i])
+            };
+            !outside
+                & (det[i] != 0.0)
+                & (t_signed >= tnear * det_abs)
+                & (t_signed <= tfar * det_abs)
+        });
+        if !met.iter().any(|m| *m) {
+            return None;
+        }
         let mut best: Option<(usize, f32, f32)> = None;
-        for i in 0..4 {
-            let outside = (u[i] < 0.0 || v[i] < 0.0 || w[i] < 0.0)
-                && (u[i] > 0.0 || v[i] > 0.0 || w[i] > 0.0);
-            let det = u[i] + v[i] + w[i];
-            if outside || det == 0.0 {
-                continue;
-            }
-            let t = u[i] * az[i] + v[i] * bz[i] + w[i] * cz[i];
-            let (t_signed, det_abs) = if det < 0.0 { (-t, -det) } else { (t, det) };
-            let reach = best.map_or(tfar, |(_, t, _)| t);
-            if t_signed < tnear * det_abs || t_signed > reach * det_abs {
+        for i in (0..4).filter(|i| met[*i]) {
+            let (t_signed, det_abs) = if det[i] < 0.0 {
+                (-t[i], -det[i])
+            } else {
+                (t[i], det[i])
+            };
+            if best.is_some_and(|(_, t, _)| t_signed > t * det_abs) {
                 continue;
             }
             // As the single test divides: the same bits from both.
-            best = Some((i, t * (1.0 / det), det));
+            best = Some((i, t[i] * (1.0 / det[i]), det[i]));
         }
         best.map(|(i, t, det)| {
             let inv = 1.0 / det;
