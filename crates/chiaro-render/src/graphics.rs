@@ -259,16 +259,6 @@ impl Renderer {
                 None => None,
             },
         };
-        // Kept for when rays run volumes, said once: until then they never run.
-        let on_rays = matches!(call.request, Request::Interior | Request::Exterior);
-        if on_rays && instance.is_some() && self.unrendered.insert(call.request) {
-            ctx.warning(
-                "REN0101",
-                format!(
-                    "`{request}` shaders run along traced rays, which Chiaro does not do yet: \"{name}\" is bound but does not run"
-                ),
-            );
-        }
         let a = &mut self.state.attributes;
         match call.request {
             Request::Surface => a.surface = instance,

@@ -6,7 +6,7 @@
 use chiaro_bytecode::Base;
 use chiaro_geom::{Diced, Kind, Piece};
 use chiaro_math::{buffers, Matrix4, Point3, Vector3};
-use chiaro_vm::{Grid, Input, Instance, LightQuery, LightSample, RendererServices, Report};
+use chiaro_vm::{Grid, Input, Instance, LightQuery, LightSample, RendererServices, Report, Run};
 
 use crate::aov::{width, Channel};
 use crate::area::AreaShape;
@@ -29,11 +29,33 @@ pub struct Primitive<'a> {
 }
 
 /// The renderer's answers while a grid shades: its lights, then whatever the frame knows.
-struct Lit<'a> {
+pub(crate) struct Lit<'a> {
     lights: &'a [Light],
     shapes: &'a [AreaShape],
     frame: &'a mut dyn RendererServices,
     report: Report,
+}
+
+impl<'a> Lit<'a> {
+    /// A grid's lights (area lights shining from `shapes`, by their lights' places) and
+    /// the frame's answers.
+    pub(crate) fn new(
+        lights: &'a [Light],
+        shapes: &'a [AreaShape],
+        frame: &'a mut dyn RendererServices,
+    ) -> Lit<'a> {
+        Lit {
+            lights,
+            shapes,
+            frame,
+            report: Report::new(),
+        }
+    }
+
+    /// What the lights' shaders reported.
+    pub(crate) fn done(self) -> Report {
+        self.report
+    }
 }
 
 impl RendererServices for Lit<'_> {
@@ -197,6 +219,20 @@ fn check_bound(disp: &Instance, before: &[f32], after: &[f32], bound: f32, repor
 }
 
 /// `n` copies of `x`, in a spare buffer.
+/// A shader's run over `n` points, the problems of its parameters' values reported.
+pub(crate) fn started<'i>(instance: &'i Instance, n: usize, report: &mut Report) -> Run<'i> {
+    let (run, problems) = instance.start(n);
+    for problem in problems {
+        let site = chiaro_vm::Site {
+            shader: instance.shader.name().to_owned(),
+            file: None,
+            line: 0,
+        };
+        report.add(site, problem, n);
+    }
+    run
+}
+
 /// Whether a shader writes the global `name`.
 fn writes(instance: &Instance, name: &str) -> bool {
     let program = instance.shader.program();
@@ -492,12 +528,7 @@ impl Hider<'_> {
         } = layout;
         let mut grid = Grid::blocks(d.nu, rows, d.nv / rows.max(1), du, dv);
         let (du, dv) = (&grid.du, &grid.dv);
-        let mut lit = Lit {
-            lights: prim.lights,
-            shapes: self.shapes,
-            frame,
-            report: Report::new(),
-        };
+        let mut lit = Lit::new(prim.lights, self.shapes, frame);
         // One shader of the primitive on the grid with `globals`, its variables and spaces.
         let shade = |instance: &Instance,
                      grid: &Grid,
@@ -505,15 +536,7 @@ impl Hider<'_> {
                      wanted: &[Channel],
                      report: &mut Report,
                      lit: &mut Lit<'_>| {
-            let (mut run, problems) = instance.start(n);
-            for problem in problems {
-                let site = chiaro_vm::Site {
-                    shader: instance.shader.name().to_owned(),
-                    file: None,
-                    line: 0,
-                };
-                report.add(site, problem, n);
-            }
+            let mut run = started(instance, n, report);
             for (name, values) in globals
                 .iter()
                 .chain([("du", &du[..]), ("dv", &dv[..])].iter())

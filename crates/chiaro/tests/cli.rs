@@ -331,20 +331,15 @@ fn render_names_a_missing_imager_at_its_request_and_reports_geometry_it_cannot_d
     assert!(dir.join("missing.tif").is_file());
 }
 
+/// `Interior` and `Exterior` shaders run along traced rays (`testsuite/rays/volumes`): bound
+/// in a scene without rays, they are kept without a word.
 #[test]
-fn render_says_once_that_interior_and_exterior_shaders_wait_for_rays() {
+fn render_binds_interior_and_exterior_shaders_without_a_word() {
     let (_, err, ok) = render_rib(
         "volumes.rib",
-        "Display \"volumes.tif\" \"file\" \"rgba\"\nFormat 4 4 1\nWorldBegin\nInterior \"fog\"\nExterior \"fog\"\nInterior \"fog\"\nSphere 1 -1 1 360\nWorldEnd\n",
+        "Display \"volumes.tif\" \"file\" \"rgba\"\nFormat 4 4 1\nWorldBegin\nInterior \"fog\"\nExterior \"fog\"\nSphere 1 -1 1 360\nWorldEnd\n",
     );
-    assert!(ok, "{err}");
-    for (line, request) in [(4, "Interior"), (5, "Exterior")] {
-        let said = format!(
-            "volumes.rib:{line}:1: warning[REN0101]: `{request}` shaders run along traced rays, which Chiaro does not do yet"
-        );
-        assert!(err.contains(&said), "{err}");
-    }
-    assert_eq!(err.matches("REN0101").count(), 2, "{err}");
+    assert!(ok && err.is_empty(), "{err}");
 }
 
 #[test]

@@ -804,12 +804,18 @@ fn reflected(x: usize, y: usize) -> [f32; 4] {
     reflected_to(x, y, 6.0)
 }
 
-/// `reflected`, with the plane the reflected ray meets at `y = height`.
-fn reflected_to(x: usize, y: usize, height: f32) -> [f32; 4] {
+/// The camera ray `(dx, dy, 1)` through the centre of pixel (x, y) of a 64 × 48 picture
+/// with a field of view of 40 degrees.
+fn camera_ray(x: usize, y: usize) -> (f32, f32) {
     let tan = 20f32.to_radians().tan();
     let sx = ((x as f32 + 0.5) / 64.0 * 2.0 - 1.0) * (64.0 / 48.0);
     let sy = 1.0 - (y as f32 + 0.5) / 48.0 * 2.0;
-    let (dx, dy) = (sx * tan, sy * tan);
+    (sx * tan, sy * tan)
+}
+
+/// `reflected`, with the plane the reflected ray meets at `y = height`.
+fn reflected_to(x: usize, y: usize, height: f32) -> [f32; 4] {
+    let (dx, dy) = camera_ray(x, y);
     let t = 5.0 / (1.0 - dy);
     let m = [t * dx, t * dy, t];
     let s = height - m[1];
@@ -837,6 +843,27 @@ fn rays_meet_the_displaced_surface_or_the_modelled_one_as_the_attribute_says() {
         let p = read_float_tiff(&out.join(picture));
         assert_eq!((p.w, p.h), (64, 48));
         check(&p.px, p.w, 0.004, |x, y| reflected_to(x, y, height));
+    }
+}
+
+/// `Interior` and `Exterior` along traced rays (`testsuite/rays/volumes`): a ray meeting
+/// the plane's front has crossed its outside, dimmed by the Exterior's `exp(-0.1 L)`, one
+/// meeting its back its inside, by the Interior's `exp(-0.3 L)`, `L` the distance from the
+/// mirror `(1 + dx² + dy²)^½ (6 - My)` in `reflected_to`'s terms.
+#[test]
+fn traced_rays_cross_the_volume_of_the_side_of_the_surface_they_meet() {
+    let out = render("rays/volumes");
+    for (picture, density) in [("front.tif", 0.1), ("back.tif", 0.3)] {
+        let p = read_float_tiff(&out.join(picture));
+        assert_eq!((p.w, p.h), (64, 48));
+        check(&p.px, p.w, 0.004, |x, y| {
+            let (dx, dy) = camera_ray(x, y);
+            let my = 5.0 * dy / (1.0 - dy);
+            let length = (1.0 + dx * dx + dy * dy).sqrt() * (6.0 - my);
+            let dim = (-density * length).exp();
+            let [r, g, b, a] = reflected(x, y);
+            [r * dim, g * dim, b * dim, a]
+        });
     }
 }
 

@@ -330,7 +330,10 @@ impl Tracer<'_> {
         met.sort_by_key(|m| (m.prim, m.lane));
         for group in met.chunk_by(|a, b| a.prim == b.prim) {
             for batch in group.chunks(BATCH) {
-                let s = self.shade(batch, shaded.then_some(&channels[..]), frame);
+                let mut s = self.shade(batch, shaded.then_some(&channels[..]), frame);
+                if shaded {
+                    self.through_volumes(batch, &mut s, frame);
+                }
                 let points = 4 * batch.len();
                 for (o, out) in outputs.iter().zip(values.iter_mut()) {
                     let (Some((source, comps)), Some(out)) = (o, out) else {

@@ -11,6 +11,7 @@
 
 mod gather;
 mod trace;
+mod volumes;
 
 pub(crate) use trace::Tracer;
 

@@ -5,7 +5,8 @@
 //! `Du`, `Dv`, `calculatenormal` and `area` mean there what they mean on a camera's grid.
 //! Hits shade further rays one level deeper, up to `Option "trace" "maxdepth"` and the
 //! calling surface's `Attribute "trace" "maxspeculardepth"`; beyond, and where a ray meets
-//! nothing, the colour is black, as in PRMan.
+//! nothing, the colour is black, as in PRMan. What a hit brings back crosses the volume of
+//! the side of the surface it meets (`volumes`).
 //!
 //! `transmission(Psrc, Pdst)` and `visibility(Psrc, Pdst)`: 1 where nothing that casts
 //! shadows lies between the two points, 0 where something does (an any-hit ray, the first
@@ -179,7 +180,7 @@ fn hidden(grid: &Grid, lane: usize) -> bool {
     grid.hidden.get(lane).copied().unwrap_or(false)
 }
 
-impl Tracer<'_> {
+impl<'a> Tracer<'a> {
     /// Answers `trace(P, R)` into the call's colour result: black at the points no sample
     /// sees.
     pub(crate) fn trace(&self, call: &mut RendererCall<'_>, frame: &mut FrameServices<'_>) {
@@ -247,7 +248,8 @@ impl Tracer<'_> {
         counts.hits.fetch_add(met.len(), Relaxed);
         met.sort_by_key(|m| (m.prim, m.lane));
         for group in met.chunk_by(|a, b| a.prim == b.prim) {
-            let s = self.shade(group, Some(&[]), frame);
+            let mut s = self.shade(group, Some(&[]), frame);
+            self.through_volumes(group, &mut s, frame);
             let hits = 4 * group.len();
             for (b, m) in group.iter().enumerate() {
                 for k in 0..comps {
@@ -380,6 +382,31 @@ impl Tracer<'_> {
         self.depth < self.max_depth.min(rays.max_specular_depth)
     }
 
+    /// The frame's services for shaders run where this tracer's rays end: their own rays
+    /// one level deeper, cast from the primitive `from`, the hits' `leads` casting for
+    /// their neighbours (see `leads`).
+    pub(super) fn deeper<'b>(
+        &self,
+        frame: &FrameServices<'b>,
+        leads: Option<&'b [usize]>,
+    ) -> FrameServices<'b>
+    where
+        'a: 'b,
+    {
+        FrameServices {
+            options: frame.options,
+            camera: frame.camera,
+            state: frame.state,
+            printed: String::new(),
+            tracer: Some(Tracer {
+                depth: self.depth + 1,
+                leads,
+                ..*self
+            }),
+            report: Report::new(),
+        }
+    }
+
     /// Shades the hits of one primitive (`group`), hit `b` at point `4 × b + corner`:
     /// its shaders run keeping `channels`, or with `None` it is only displaced.
     pub(super) fn shade(
@@ -402,19 +429,11 @@ impl Tracer<'_> {
             .enumerate()
             .flat_map(|(b, m)| std::iter::repeat_n(4 * b + m.corner, 4))
             .collect();
-        let mut deeper = FrameServices {
-            options: frame.options,
-            camera: frame.camera,
-            state: frame.state,
-            printed: String::new(),
-            tracer: Some(Tracer {
-                from: prim,
-                depth: self.depth + 1,
-                leads: Some(&leads),
-                ..*self
-            }),
-            report: Report::new(),
-        };
+        let mut deeper = Tracer {
+            from: prim,
+            ..*self
+        }
+        .deeper(frame, Some(&leads));
         let mut report = Report::new();
         let s = self.hider.shade_blocks(
             &self.prims[prim],
