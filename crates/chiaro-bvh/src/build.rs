@@ -11,8 +11,10 @@ use crate::node::{Child, Node, WIDTH};
 
 /// Bins per axis.
 const BINS: usize = 16;
-/// The most primitives a leaf holds.
-pub(crate) const LEAF_MAX: usize = 8;
+/// The most primitives a leaf holds: one packet of triangles. Leaves of two packets had the
+/// heuristic keep pairs a ray tested both of where it needed one (the height field's
+/// incoherent rays 12% slower, its coherent ones 7%).
+pub(crate) const LEAF_MAX: usize = 4;
 /// The fewest references whose two halves are built in parallel: below, a task costs more
 /// than it saves.
 const PARALLEL: usize = 4096;
