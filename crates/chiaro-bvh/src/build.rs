@@ -145,10 +145,10 @@ pub(crate) struct Tree {
 }
 
 /// Builds the tree over primitives with these boxes, tested `packet` at a time in a leaf
-/// (a leaf costs one test per packet begun); an empty box (a degenerate primitive) is left
-/// out.
+/// (a leaf costs one test per packet begun; a packet's size is taken to the next power of
+/// two); an empty box (a degenerate primitive) is left out.
 pub(crate) fn build(boxes: &[Bounds], packet: usize) -> Tree {
-    let packet = packet.max(1);
+    let packet = Packets(packet.max(1).next_power_of_two().trailing_zeros());
     let mut refs: Vec<PrimRef> = boxes
         .iter()
         .enumerate()
@@ -183,11 +183,11 @@ fn split(
     refs: &mut [PrimRef],
     start: usize,
     (bounds, centers): (Bounds, Bounds),
-    packet: usize,
+    packet: Packets,
     out: &mut Vec<Binary>,
 ) -> u32 {
     let count = refs.len();
-    let tests = |n: usize| n.div_ceil(packet) as f32;
+    let tests = |n: usize| packet.tests(n as u32);
     let leaf = |out: &mut Vec<Binary>| {
         out.push(Binary::Leaf {
             bounds,
@@ -208,7 +208,7 @@ fn split(
         };
         (mid, sides)
     };
-    let (mid, sides) = match best_split(refs, bounds, centers, &tests) {
+    let (mid, sides) = match best_split(refs, bounds, centers, packet) {
         Some(best) if count > LEAF_MAX || best.cost < tests(count) => {
             let (n, left, right) = partition(refs, best.axis, best.at);
             if n == 0 || n == count {
@@ -245,6 +245,19 @@ fn split(
     (out.len() - 1) as u32
 }
 
+/// Primitives tested together in a leaf, as a power of two (`1 << self.0`).
+#[derive(Clone, Copy)]
+struct Packets(u32);
+
+impl Packets {
+    /// The tests of a leaf of `n` primitives, for the heuristic: a shift, where a division
+    /// by a packet size only known when running took a tenth of finding the splits.
+    #[inline]
+    fn tests(self, n: u32) -> f32 {
+        ((n + (1 << self.0) - 1) >> self.0) as f32
+    }
+}
+
 /// The scale taking twice a centroid's offset from the centroids' box into bins.
 fn bin_scale(lo: f32, hi: f32) -> f32 {
     let extent = hi - lo;
@@ -264,12 +277,7 @@ fn bin_of(c2: f32, lo: f32, scale: f32) -> usize {
 
 /// The cheapest split of `refs` (whose doubled centroids lie in `centers`, whose boxes make
 /// `bounds`); `None` when the centroids all coincide.
-fn best_split(
-    refs: &[PrimRef],
-    bounds: Bounds,
-    centers: Bounds,
-    tests: &dyn Fn(usize) -> f32,
-) -> Option<Best> {
+fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets) -> Option<Best> {
     let (lo, hi) = (centers.min, centers.max);
     let scale: [f32; 3] = std::array::from_fn(|k| bin_scale(lo[k], hi[k]));
     if scale.iter().all(|s| *s == 0.0) {
@@ -306,10 +314,11 @@ fn best_split(
             if n_left == 0 || n_right == 0 {
                 continue;
             }
-            let cost = TRAVERSAL_COST
-                + (b.half_area() * tests(n_left as usize)
-                    + right_box[i + 1].half_area() * tests(n_right as usize))
-                    / parent;
+            // The children's area-weighted tests: what the split costs beyond the visit,
+            // times the parent's area, which is divided once for the best (a division for
+            // each bin boundary was a seventh of the build).
+            let cost = b.half_area() * packet.tests(n_left)
+                + right_box[i + 1].half_area() * packet.tests(n_right);
             if best.as_ref().is_none_or(|best| cost < best.cost) {
                 best = Some(Best {
                     axis: k,
@@ -321,7 +330,10 @@ fn best_split(
             }
         }
     }
-    best
+    best.map(|b| Best {
+        cost: TRAVERSAL_COST + b.cost / parent,
+        ..b
+    })
 }
 
 /// Puts the references whose centroid bins at or left of `last` first; returns how many,
