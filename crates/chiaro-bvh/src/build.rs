@@ -196,7 +196,10 @@ fn split(
         });
         (out.len() - 1) as u32
     };
-    if count <= 1 {
+    // A split costs at least a node's visit: where a leaf would take no more tests than
+    // that, none is cheaper and the search is left out (it was half the build, most of it
+    // in the tree's last levels).
+    if count <= 1 || (count <= LEAF_MAX && tests(count) <= TRAVERSAL_COST) {
         return leaf(out);
     }
     // Halves the list as it is: every centroid in one place.
