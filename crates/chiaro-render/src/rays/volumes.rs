@@ -13,7 +13,7 @@ use chiaro_vm::{Grid, Input, Instance, Report};
 
 use super::trace::Met;
 use super::Tracer;
-use crate::reyes::{started, Lit, Primitive, Surfaced};
+use crate::reyes::{started, Lit, Surfaced};
 use crate::scene::FrameServices;
 
 /// What a primitive's hits bring back, in 3 planes of their count each: where each is, its
@@ -109,8 +109,7 @@ impl Tracer<'_> {
             let e = planes(&|k| brought.origins[k]);
             let ci = planes(&|k| at(&brought.ci, k));
             let oi = planes(&|k| at(&brought.oi, k));
-            let prim = &self.prims[first.prim];
-            let (c, o) = self.run_volume(prim, volume, [&p, &i, &e, &ci, &oi], frame);
+            let (c, o) = self.run_volume(first.prim, volume, [&p, &i, &e, &ci, &oi], frame);
             let m = hits.len();
             for (j, &k) in hits.iter().enumerate() {
                 for comp in 0..3 {
@@ -123,12 +122,12 @@ impl Tracer<'_> {
         brought.into_grid(s, group);
     }
 
-    /// One volume shader of a primitive over segments given by `P`, `I`, `E`, `Ci`, `Oi` (3
-    /// planes each), with the primitive's lights, one level of rays deeper; the `Ci` and
-    /// `Oi` it leaves.
+    /// One volume shader of the primitive `at` (by its place) over segments given by `P`,
+    /// `I`, `E`, `Ci`, `Oi` (3 planes each), with the primitive's lights, its rays one level
+    /// deeper and cast from it; the `Ci` and `Oi` it leaves.
     fn run_volume(
         &self,
-        prim: &Primitive<'_>,
+        at: usize,
         volume: &Instance,
         [p, i, e, ci, oi]: [&[f32]; 5],
         frame: &mut FrameServices<'_>,
@@ -140,8 +139,9 @@ impl Tracer<'_> {
         for (name, values) in [("P", p), ("I", i), ("E", e), ("Ci", ci), ("Oi", oi)] {
             let _ = run.set_global(name, Input::Varying(values));
         }
+        let prim = &self.prims[at];
         run.set_space("object", prim.object_to_camera);
-        let mut deeper = self.deeper(frame, None);
+        let mut deeper = Tracer { from: at, ..*self }.deeper(frame, None);
         let mut lit = Lit::new(prim.lights, self.hider.shapes, &mut deeper);
         run.execute(&grid, &mut lit, &mut report, None);
         report.merge(lit.done());
