@@ -197,8 +197,8 @@ fn split(
         (out.len() - 1) as u32
     };
     // A split costs at least a node's visit: where a leaf would take no more tests than
-    // that, none is cheaper and the search is left out (it was half the build, most of it
-    // in the tree's last levels).
+    // that, none is cheaper and the search is left out (it was a fifth of the build's
+    // instructions, in the tree's last levels).
     if count <= 1 || (count <= LEAF_MAX && tests(count) <= TRAVERSAL_COST) {
         return leaf(out);
     }
@@ -319,7 +319,7 @@ fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets
             }
             // The children's area-weighted tests: what the split costs beyond the visit,
             // times the parent's area, which is divided once for the best (a division for
-            // each bin boundary was a seventh of the build).
+            // each bin boundary was some 7% of the build's time).
             let cost = b.half_area() * packet.tests(n_left)
                 + right_box[i + 1].half_area() * packet.tests(n_right);
             if best.as_ref().is_none_or(|best| cost < best.cost) {
