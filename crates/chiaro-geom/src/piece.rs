@@ -220,7 +220,7 @@ impl Piece {
     pub fn dice(&self, nu: usize, nv: usize) -> Diced {
         let (nu, nv) = (nu.max(2), nv.max(2));
         let mut d = Diced::zeros(nu, nv, &self.vars);
-        (d.du, d.dv) = self.dice_into(nu, nv, &mut d, 0);
+        (d.du, d.dv) = self.dice_into(nu, nv, &mut d, 0, &mut Vec::new());
         d
     }
 
@@ -232,30 +232,38 @@ impl Piece {
         let none = Vec::new();
         let vars = pieces.first().map_or(&none, |p| &*p.vars);
         let mut d = Diced::zeros(2, 2 * pieces.len(), vars);
+        let mut columns = Vec::with_capacity(2);
         let steps: Vec<(f32, f32)> = pieces
             .iter()
             .enumerate()
-            .map(|(b, piece)| piece.dice_into(2, 2, &mut d, 4 * b))
+            .map(|(b, piece)| piece.dice_into(2, 2, &mut d, 4 * b, &mut columns))
             .collect();
         (d.du, d.dv) = steps.first().copied().unwrap_or((0.0, 0.0));
         (d, steps)
     }
 
     /// Dices `nu × nv` points into `d`'s points `base..base + nu·nv` (its planes as long as
-    /// it has points) and returns their parameter steps.
-    fn dice_into(&self, nu: usize, nv: usize, d: &mut Diced, base: usize) -> (f32, f32) {
+    /// it has points) and returns their parameter steps. `columns` is room for what each
+    /// column's points share, kept by the caller: a batch of ray hits dices a piece a hit,
+    /// and the lists each made of its own were 2.6% of the instructions of `rays_hd`.
+    fn dice_into(
+        &self,
+        nu: usize,
+        nv: usize,
+        d: &mut Diced,
+        base: usize,
+        columns: &mut Vec<Factors>,
+    ) -> (f32, f32) {
         let n = d.u.len();
         let count = nu * nv;
-        let us: Vec<f32> = (0..nu)
-            .map(|i| self.at(i as f32 / (nu - 1) as f32, 0.0).0)
-            .collect();
-        let vs: Vec<f32> = (0..nv)
-            .map(|j| self.at(0.0, j as f32 / (nv - 1) as f32).1)
-            .collect();
-        let columns: Vec<Factors> = us.iter().map(|u| self.surface.along_u(*u)).collect();
-        for (j, &v) in vs.iter().enumerate() {
+        let u_at = |i: usize| self.at(i as f32 / (nu - 1) as f32, 0.0).0;
+        columns.clear();
+        columns.extend((0..nu).map(|i| self.surface.along_u(u_at(i))));
+        for j in 0..nv {
+            let v = self.at(0.0, j as f32 / (nv - 1) as f32).1;
             let row = self.surface.along_v(v);
-            for (i, (&u, column)) in us.iter().zip(&columns).enumerate() {
+            for (i, column) in columns.iter().enumerate() {
+                let u = u_at(i);
                 let k = base + j * nu + i;
                 let e = self.surface.combine(column, &row);
                 let mut ng = e.dpdu.cross(e.dpdv);

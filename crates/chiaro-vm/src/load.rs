@@ -454,13 +454,13 @@ impl Shader {
             ..RunBuffers::default()
         });
         buffers.given.clear();
+        // A reused file's registers are stale at any length: they are only made the
+        // length of this run, and `zero_stale` clears what it reads. Zeroing them whole
+        // when the length changed (each batch of ray hits has its own) was 2% of the
+        // instructions of `rays_hd`.
         let regs = &mut buffers.regs;
         for (r, l) in regs.iter_mut().zip(&self.layouts) {
-            let len = l.floats(n);
-            if r.len() != len {
-                r.clear();
-                r.resize(len, 0.0);
-            }
+            r.resize(l.floats(n), 0.0);
         }
         for (r, v) in &self.constants {
             let l = &self.layouts[*r];
