@@ -7,7 +7,8 @@
 //! holds the grids around the buckets in progress, not the frame's.
 //!
 //! Buckets run in parallel (`rayon`, the standard data-parallel crate) and are put
-//! together in order. Whether a job is shaded, and what each bucket samples, depends only
+//! together in order (`each_bucket`, the loop itself, which `Hider "raytrace"` fills with
+//! camera rays instead of jobs). Whether a job is shaded, and what each bucket samples, depends only
 //! on the jobs, so the picture is the same whatever the thread count.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -121,12 +122,8 @@ pub fn render(
 ) -> Pixels {
     let size = frame.bucket.max(1);
     let [cx0, cy0, cx1, cy1] = frame.crop;
-    let (cw, chh) = (cx1 - cx0, cy1 - cy0);
-    let (nbx, nby) = (cw.div_ceil(size), chh.div_ceil(size));
+    let (nbx, nby) = ((cx1 - cx0).div_ceil(size), (cy1 - cy0).div_ceil(size));
     let (rx, ry) = frame.filter.reach();
-    let spread = frame
-        .filter
-        .spread(&Jitter::new(frame.samples.0, frame.samples.1));
     let mut bins: Vec<Vec<usize>> = vec![Vec::new(); nbx * nby];
     for (j, job) in jobs.iter().enumerate() {
         let [x0, y0, x1, y1] = job.rect;
@@ -171,6 +168,62 @@ pub fn render(
         }
         bin.sort_by(|a, b| nears[*a].total_cmp(&nears[*b]).then(a.cmp(b)));
     }
+    let occupied = |b: usize| !bins[b].is_empty();
+    let fill = |b: usize, samples: &mut Samples, own: [f32; 4]| {
+        // Occlusion culling: a job is shaded and sampled only where what the bucket holds
+        // opaque so far does not hide all of its rectangle (its grid's bound once shaded).
+        // The bucket's `farthest` depth, a quicker first test, is worked out again only
+        // when a job needs it after a grid was sampled: until then the last value still
+        // bounds it from above.
+        let (mut farthest, mut stale) = (f32::INFINITY, false);
+        for j in &bins[b] {
+            let job = &jobs[*j];
+            if stale && job.near < farthest {
+                (farthest, stale) = (samples.farthest(), false);
+            }
+            if job.near < farthest && !samples.hides(job.rect, job.near) {
+                let grid = shared[*j].grid(|| {
+                    let hides = |r: [f32; 4], near: f32| {
+                        r[0] > own[0]
+                            && r[1] > own[1]
+                            && r[2] < own[2]
+                            && r[3] < own[3]
+                            && samples.hides(r, near)
+                    };
+                    shade(*j, &hides)
+                });
+                if let Some(grid) = grid.as_ref() {
+                    if !samples.hides(grid.bound, grid.near) {
+                        grid.sample(samples);
+                        stale = true;
+                    }
+                }
+            }
+            shared[*j].done();
+        }
+    };
+    each_bucket(frame, &occupied, &fill, progress)
+}
+
+/// Renders the frame bucket by bucket, in parallel: `fill(b, samples, own)` puts what
+/// bucket `b` sees into its samples (`own` bounds those no other bucket's pixels reach),
+/// which are then resolved and filtered into its pixels; a bucket not `occupied` stays as
+/// the frame began it, empty. `progress` hears of each bucket done: how many are, of how
+/// many.
+pub fn each_bucket(
+    frame: &Frame,
+    occupied: &(dyn Fn(usize) -> bool + Sync),
+    fill: &(dyn Fn(usize, &mut Samples, [f32; 4]) + Sync),
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Pixels {
+    let size = frame.bucket.max(1);
+    let [cx0, cy0, cx1, cy1] = frame.crop;
+    let (cw, chh) = (cx1 - cx0, cy1 - cy0);
+    let (nbx, nby) = (cw.div_ceil(size), chh.div_ceil(size));
+    let (rx, ry) = frame.filter.reach();
+    let spread = frame
+        .filter
+        .spread(&Jitter::new(frame.samples.0, frame.samples.1));
     let ch = frame.channels;
     let done = AtomicUsize::new(0);
     // Each bucket's block goes into the frame's pixels as soon as it is done, so the
@@ -202,8 +255,7 @@ pub fn render(
         |samples, b| {
             let (bx, by) = (cx0 + b % nbx * size, cy0 + b / nbx * size);
             let (bw, bh) = (size.min(cx1 - bx), size.min(cy1 - by));
-            if bins[b].is_empty() {
-                // Nothing reaches it: its pixels stay as the frame began them, empty.
+            if !occupied(b) {
                 if let Some(tell) = progress {
                     tell(done.fetch_add(1, Ordering::Relaxed) + 1, nbx * nby);
                 }
@@ -233,37 +285,7 @@ pub fn render(
                 (bx + bw) as f32 + 0.5 - hx,
                 (by + bh) as f32 + 0.5 - hy,
             ];
-            // Occlusion culling: a job is shaded and sampled only where what the bucket
-            // holds opaque so far does not hide all of its rectangle (its grid's bound
-            // once shaded). The bucket's `farthest` depth, a quicker first test, is worked
-            // out again only when a job needs it after a grid was sampled: until then the
-            // last value still bounds it from above.
-            let (mut farthest, mut stale) = (f32::INFINITY, false);
-            for j in &bins[b] {
-                let job = &jobs[*j];
-                if stale && job.near < farthest {
-                    (farthest, stale) = (samples.farthest(), false);
-                }
-                if job.near < farthest && !samples.hides(job.rect, job.near) {
-                    let grid = shared[*j].grid(|| {
-                        let hides = |r: [f32; 4], near: f32| {
-                            r[0] > own[0]
-                                && r[1] > own[1]
-                                && r[2] < own[2]
-                                && r[3] < own[3]
-                                && samples.hides(r, near)
-                        };
-                        shade(*j, &hides)
-                    });
-                    if let Some(grid) = grid.as_ref() {
-                        if !samples.hides(grid.bound, grid.near) {
-                            grid.sample(samples);
-                            stale = true;
-                        }
-                    }
-                }
-                shared[*j].done();
-            }
+            fill(b, samples, own);
             samples.resolve();
             let (colours, extra) = samples.resolved();
             let rect = [bx, by, bw, bh];

@@ -60,6 +60,9 @@ pub struct FrameOptions {
     /// `Option "trace" "maxdepth"` (AIR's `Option "render" "max_raylevel"`): the most rays
     /// in a row.
     pub max_ray_depth: u32,
+    /// `Hider "raytrace"`: what each pixel sample sees is found by a camera ray
+    /// (`rays::camera`), not by the REYES hider.
+    pub raytraced: bool,
     /// `Option "statistics" "endofframe"`: print what each frame did.
     pub statistics: bool,
     pub exposure: Exposure,
@@ -81,6 +84,7 @@ impl Default for FrameOptions {
             bucket_size: 32,
             eye_splits: crate::plan::EYE_SPLITS,
             max_ray_depth: crate::visibility::MAX_DEPTH,
+            raytraced: false,
             statistics: false,
             exposure: Exposure {
                 gain: 1.0,

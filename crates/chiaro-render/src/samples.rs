@@ -324,6 +324,13 @@ impl Samples {
         self.uncovered = columns.len() * rows.len();
     }
 
+    /// The cells whose samples the rectangle's pixels need (`reset`'s `needed`), across
+    /// and down.
+    pub fn needed_cells(&self) -> (Range<usize>, Range<usize>) {
+        let [x0, y0, x1, y1] = self.needed;
+        self.cells(x0, y0, x1, y1)
+    }
+
     /// The cell of sample `k` of pixel `(x, y)` (inside the rectangle).
     pub fn index(&self, x: isize, y: isize, k: usize) -> usize {
         let (i, j) = (k % self.sx, k / self.sx);

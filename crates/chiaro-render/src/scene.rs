@@ -524,13 +524,7 @@ impl CallSink for Renderer {
                 let n = normals.transform_vector(chiaro_math::Vector3::new(f(3), f(4), f(5)));
                 self.options.camera.clipping_planes.push((at, n));
             }
-            Request::Hider if !matches!(text(&a[0]), "hidden" | "") => ctx.warning(
-                "REN0015",
-                format!(
-                    "the hider \"{}\" is not supported: the \"hidden\" hider is used",
-                    text(&a[0])
-                ),
-            ),
+            Request::Hider => self.hider(ctx, text(&a[0]), call.params),
             r if NOT_RENDERED.contains(&r) && self.unrendered.insert(r) => ctx.warning(
                 "REN0101",
                 format!("`{}` is not rendered yet: it is ignored", r.name()),

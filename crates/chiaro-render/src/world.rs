@@ -21,6 +21,7 @@ use crate::options::FrameOptions;
 use crate::plan::{Culled, Dice, Job, Planner, MOST_EYE_SPLITS};
 use crate::rays::{RayScene, Tracer};
 use crate::reyes::{Hider, Primitive, ShadedGrid};
+use crate::samples::Samples;
 use crate::scene::{flush, FrameServices, Renderer};
 use crate::state::Light;
 use crate::stats::FrameStats;
@@ -184,7 +185,8 @@ impl Renderer {
                 let mut planner =
                     Planner::new(&camera, options.grid_size, margin, options.eye_splits);
                 for (i, run) in runs {
-                    if !prims[*i].attributes.rays.camera {
+                    // The ray-tracing hider plans nothing: its camera rays find what they see.
+                    if !prims[*i].attributes.rays.camera || options.raytraced {
                         continue;
                     }
                     for piece in run.iter() {
@@ -262,9 +264,14 @@ impl Renderer {
         let shadows = crate::rays::called(&prims, "transmission")
             || crate::rays::called(&prims, "visibility")
             || traced_shadows(&prims);
-        let rays = (traces || mirrors || shadows).then(|| {
-            let (scene, report, printed) =
-                RayScene::build(&prims, &pieces, &hider, options.grid_size, &services);
+        let rays = (options.raytraced || traces || mirrors || shadows).then(|| {
+            let (scene, report, printed) = RayScene::build(
+                &prims,
+                &pieces,
+                &hider,
+                (options.grid_size, options.raytraced),
+                &services,
+            );
             self.report.merge(report);
             flush(&printed);
             if traces && scene.meets_nothing(&prims, crate::rays::TRACE) {
@@ -356,7 +363,37 @@ impl Renderer {
             .progress
             .as_deref()
             .map(|p| p as &(dyn Fn(usize, usize) + Sync));
-        let mut pixels = crate::buckets::render(&jobs, &frame, &shade, progress);
+        let eye = crate::rays::Eye::new(&camera);
+        // `Hider "raytrace"`: each bucket's samples filled by camera rays.
+        let fill = |b: usize, samples: &mut Samples, _: [f32; 4]| {
+            let Some(scene) = &rays else { return };
+            let begun = Instant::now();
+            let mut services = services();
+            let tracer = Tracer {
+                scene,
+                prims: &prims,
+                hider: &hider,
+                from: 0,
+                depth: 0,
+                max_depth: options.max_ray_depth,
+                leads: None,
+            };
+            let points = tracer.camera_rays(&eye, samples, &channels, &mut services);
+            shaded.fetch_add(points, Ordering::Relaxed);
+            let report = std::mem::take(&mut services.report);
+            if !report.is_empty() || !services.printed.is_empty() {
+                outcomes
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .push((b, report, services.printed));
+            }
+            nanos.fetch_add(begun.elapsed().as_nanos() as u64, Ordering::Relaxed);
+        };
+        let mut pixels = if options.raytraced {
+            crate::buckets::each_bucket(&frame, &|_| true, &fill, progress)
+        } else {
+            crate::buckets::render(&jobs, &frame, &shade, progress)
+        };
         pixels.channels = channels;
         stats.buckets = start.elapsed();
         stats.shading = Duration::from_nanos(nanos.into_inner());

@@ -823,14 +823,17 @@ fn reflected_to(x: usize, y: usize, height: f32) -> [f32; 4] {
     [(w[0] + 10.0) / 20.0, (w[1] + 10.0) / 30.0, 0.25, 1.0]
 }
 
+/// The same with the camera's rays finding the mirror (`Hider "raytrace"`, frame 2).
 #[test]
 fn a_mirror_shows_the_point_the_law_of_reflection_finds() {
     let out = render("rays/reflection");
-    let p = read_float_tiff(&out.join("reflection.tif"));
-    assert_eq!((p.w, p.h), (64, 48));
-    // A pixel's samples spread over it: the colour varies across it by at most the step
-    // between neighbouring pixels, about 0.003 here.
-    check(&p.px, p.w, 0.004, reflected);
+    for picture in ["reflection.tif", "reflection_raytraced.tif"] {
+        let p = read_float_tiff(&out.join(picture));
+        assert_eq!((p.w, p.h), (64, 48));
+        // A pixel's samples spread over it: the colour varies across it by at most the
+        // step between neighbouring pixels, about 0.003 here.
+        check(&p.px, p.w, 0.004, reflected);
+    }
 }
 
 /// `Attribute "trace" "displacements"`: rays meet the plane displaced one unit down
@@ -870,6 +873,11 @@ fn traced_rays_cross_the_volume_of_the_side_of_the_surface_they_meet() {
 #[test]
 fn rays_give_the_same_bits_with_one_thread_and_two() {
     same_bits_with_one_thread_and_two("rays/reflection", "reflection.tif", "rays-threads");
+    same_bits_with_one_thread_and_two(
+        "rays/reflection",
+        "reflection_raytraced.tif",
+        "raytraced-threads",
+    );
 }
 
 /// The colour `testsuite/rays/refraction` puts at pixel (x, y) of its 64 × 48 picture:
@@ -1115,4 +1123,97 @@ fn shadows_of_surfaces_taking_their_opacity_let_part_of_the_light_through() {
         seen.iter().all(|n| *n > 30),
         "pixels checked by shadows: {seen:?}"
     );
+}
+
+/// What `testsuite/rays/hider` shows along the camera ray through raster point `(x, y)` of
+/// its 64 × 48 picture (`world.rib`): the backdrop or the sphere, seen through the
+/// half-transparent green left half (its colour `0.5 × green` over half of what lies
+/// behind), or the matte square's hole; in frame 3 (`clipped`) without the green plane
+/// (nearer than the clipping range) and nothing in the lower half.
+fn hider_sees(x: f32, y: f32, clipped: bool) -> [f32; 4] {
+    let tan = 20f32.to_radians().tan();
+    let d = [
+        (x / 64.0 * 2.0 - 1.0) * (64.0 / 48.0) * tan,
+        (1.0 - y / 48.0 * 2.0) * tan,
+        1.0,
+    ];
+    if clipped && d[1] < 0.0 {
+        return [0.0; 4];
+    }
+    let (mx, my) = (5.0 * d[0], 5.0 * d[1]);
+    if (0.5..=1.5).contains(&mx) && (-1.5..=-0.5).contains(&my) {
+        return [0.0; 4];
+    }
+    // |t d - (0, 0, 6)|² = 1 has a root where 36 - 35 (d · d) ≥ 0.
+    let dd = d[0] * d[0] + d[1] * d[1] + 1.0;
+    let behind = if 36.0 - 35.0 * dd >= 0.0 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.2, 0.2, 0.8]
+    };
+    if !clipped && d[0] < 0.0 {
+        [0.5 * behind[0], 0.5 + 0.5 * behind[1], 0.5 * behind[2], 1.0]
+    } else {
+        [behind[0], behind[1], behind[2], 1.0]
+    }
+}
+
+/// Checks the pixels of a `testsuite/rays/hider` picture wholly inside one region of
+/// `hider_sees` (its corners and middle seeing the same) against it; returns how many.
+fn check_hider(p: &Picture, clipped: bool) -> usize {
+    let mut checked = 0;
+    for (i, px) in p.px.iter().enumerate() {
+        let (x, y) = ((i % p.w) as f32, (i / p.w) as f32);
+        let want = hider_sees(x + 0.5, y + 0.5, clipped);
+        let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
+        if corners
+            .iter()
+            .any(|(a, b)| hider_sees(x + a, y + b, clipped) != want)
+        {
+            continue;
+        }
+        for k in 0..4 {
+            assert!(
+                (px[k] - want[k]).abs() <= 1e-5,
+                "pixel ({x}, {y}) channel {k}: {} where {} was expected",
+                px[k],
+                want[k]
+            );
+        }
+        checked += 1;
+    }
+    checked
+}
+
+/// `Hider "raytrace"` (`testsuite/rays/hider`): camera rays see what REYES sees at the
+/// same samples: through a half-transparent surface, a matte object's hole, not the back
+/// of a one-sided surface, only between the clipping depths and on the kept side of a
+/// `ClippingPlane`. Inside each region the traced pixels are what the colours composite
+/// to; along the outlines, where the sphere's facets for rays lie within a quarter pixel
+/// of its micropolygons, the traced picture and REYES's differ by under a thousandth on
+/// average.
+/// The hider's parameters that change nothing are said once each.
+#[test]
+fn camera_rays_see_what_the_reyes_hider_sees() {
+    let (out, _, stderr) = run("rays/hider", "rays/hider");
+    for name in ["minsamples", "maxsamples"] {
+        let said = format!("`Hider \"raytrace\" \"{name}\"` is not heeded yet");
+        assert_eq!(stderr.matches(&said).count(), 1, "{stderr}");
+    }
+    assert_eq!(stderr.matches("warning").count(), 2, "{stderr}");
+    let traced = read_float_tiff(&out.join("traced.tif"));
+    let reyes = read_float_tiff(&out.join("reyes.tif"));
+    assert_eq!((traced.w, traced.h), (64, 48));
+    for p in [&traced, &reyes] {
+        assert!(check_hider(p, false) > 2500);
+    }
+    assert!(check_hider(&read_float_tiff(&out.join("clipped.tif")), true) > 2500);
+    let apart: f32 = traced
+        .px
+        .iter()
+        .zip(&reyes.px)
+        .map(|(a, b)| (0..4).map(|k| (a[k] - b[k]).abs()).sum::<f32>() / 4.0)
+        .sum::<f32>()
+        / traced.px.len() as f32;
+    assert!(apart < 0.002, "the traced picture is {apart} from REYES's");
 }

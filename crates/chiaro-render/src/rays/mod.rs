@@ -9,10 +9,12 @@
 //! diced at the rate its size and distance from the camera would give it on screen if the
 //! camera turned to face it, `ShadingRate` pixels a micropolygon.
 
+mod camera;
 mod gather;
 mod trace;
 mod volumes;
 
+pub(crate) use camera::Eye;
 pub(crate) use trace::Tracer;
 
 use std::sync::atomic::AtomicUsize;
@@ -173,6 +175,9 @@ pub(crate) const TRACE: u32 = 1;
 /// The ray mask of shadow rays (`transmission`).
 pub(crate) const SHADOW: u32 = 2;
 
+/// The ray mask of the camera's rays (`Hider "raytrace"`).
+pub(crate) const CAMERA: u32 = 4;
+
 /// Whether a shader calls the built-in `function`.
 pub(crate) fn calls(instance: &chiaro_vm::Instance, function: &str) -> bool {
     instance
@@ -211,10 +216,17 @@ pub(crate) fn casts_rays(prim: &Primitive<'_>) -> bool {
         .any(|f| called(std::slice::from_ref(prim), f))
 }
 
-/// The rays that meet a primitive.
-fn mask(prim: &Primitive<'_>) -> u32 {
+/// The rays that meet a primitive; the camera's too when it casts them (`Hider
+/// "raytrace"`).
+fn mask(prim: &Primitive<'_>, camera_rays: bool) -> u32 {
     let rays = prim.attributes.rays;
-    (if rays.trace { TRACE } else { 0 }) | (if rays.transmission { SHADOW } else { 0 })
+    (if rays.trace { TRACE } else { 0 })
+        | (if rays.transmission { SHADOW } else { 0 })
+        | (if camera_rays && rays.camera {
+            CAMERA
+        } else {
+            0
+        })
 }
 
 /// Raster pixels per unit of camera space at depth 1 (perspective) or anywhere
@@ -378,20 +390,21 @@ fn triangles(nu: usize, nv: usize) -> Vec<[u32; 3]> {
 
 impl RayScene {
     /// Dices and displaces the pieces of every primitive visible to rays (`pieces` by the
-    /// primitive's place) and builds their trees: one for the primitives of each ray mask,
-    /// under an instance with that mask; `services` gives each task the frame's answers for
-    /// the displacement shaders, whose problems go to the report returned.
+    /// primitive's place; with `camera_rays`, to the camera's too) and builds their trees:
+    /// one for the primitives of each ray mask, under an instance with that mask;
+    /// `services` gives each task the frame's answers for the displacement shaders, whose
+    /// problems go to the report returned.
     pub(crate) fn build<'a>(
         prims: &[Primitive<'_>],
         pieces: &[Arc<Vec<Piece>>],
         hider: &Hider<'_>,
-        grid_size: usize,
+        (grid_size, camera_rays): (usize, bool),
         services: &(dyn Fn() -> crate::scene::FrameServices<'a> + Sync),
     ) -> (RayScene, Report, String) {
         let work: Vec<(usize, &Piece)> = pieces
             .iter()
             .enumerate()
-            .filter(|(i, _)| mask(&prims[*i]) != 0)
+            .filter(|(i, _)| mask(&prims[*i], camera_rays) != 0)
             .flat_map(|(i, list)| list.iter().map(move |p| (i, p)))
             .collect();
         let diced: Vec<Diced> = work
@@ -450,7 +463,10 @@ impl RayScene {
         // One tree for all the primitives the same rays meet: a ray descends it once, where
         // a tree for each primitive took a descent from the root of each one whose box the
         // ray crossed (four a ray on `rays_hd`, a fifth of its time).
-        let mut masks: Vec<u32> = objects.iter().map(|(p, _)| mask(&prims[*p])).collect();
+        let mut masks: Vec<u32> = objects
+            .iter()
+            .map(|(p, _)| mask(&prims[*p], camera_rays))
+            .collect();
         masks.sort_unstable();
         masks.dedup();
         let groups: Vec<Vec<Gridded>> = masks
@@ -458,7 +474,7 @@ impl RayScene {
             .map(|&m| {
                 let (of, rest): (Vec<Gridded>, Vec<Gridded>) = std::mem::take(&mut objects)
                     .into_iter()
-                    .partition(|(p, _)| mask(&prims[*p]) == m);
+                    .partition(|(p, _)| mask(&prims[*p], camera_rays) == m);
                 objects = rest;
                 of
             })
@@ -497,7 +513,7 @@ impl RayScene {
         self.objects
             .iter()
             .flatten()
-            .all(|o| mask(&prims[o.prim]) & rays == 0)
+            .all(|o| mask(&prims[o.prim], false) & rays == 0)
     }
 }
 

@@ -393,13 +393,26 @@ impl<'a> Tracer<'a> {
     where
         'a: 'b,
     {
+        self.at_level(frame, leads, self.depth + 1)
+    }
+
+    /// `deeper`, with the rays at `depth`.
+    fn at_level<'b>(
+        &self,
+        frame: &FrameServices<'b>,
+        leads: Option<&'b [usize]>,
+        depth: u32,
+    ) -> FrameServices<'b>
+    where
+        'a: 'b,
+    {
         FrameServices {
             options: frame.options,
             camera: frame.camera,
             state: frame.state,
             printed: String::new(),
             tracer: Some(Tracer {
-                depth: self.depth + 1,
+                depth,
                 leads,
                 ..*self
             }),
@@ -408,12 +421,25 @@ impl<'a> Tracer<'a> {
     }
 
     /// Shades the hits of one primitive (`group`), hit `b` at point `4 × b + corner`:
-    /// its shaders run keeping `channels`, or with `None` it is only displaced.
+    /// its shaders run keeping `channels`, or with `None` it is only displaced; their rays
+    /// are one level deeper than these.
     pub(super) fn shade(
         &self,
         group: &[Met],
         channels: Option<&[Channel]>,
         frame: &mut FrameServices<'_>,
+    ) -> Surfaced {
+        self.shade_at(group, channels, frame, self.depth + 1)
+    }
+
+    /// `shade`, with the shaders' rays at `depth` (0 for what camera rays meet, as on the
+    /// camera's grids).
+    pub(super) fn shade_at(
+        &self,
+        group: &[Met],
+        channels: Option<&[Channel]>,
+        frame: &mut FrameServices<'_>,
+        depth: u32,
     ) -> Surfaced {
         let prim = group[0].prim;
         let pieces: Vec<Piece> = group.iter().map(|m| m.piece.clone()).collect();
@@ -433,7 +459,7 @@ impl<'a> Tracer<'a> {
             from: prim,
             ..*self
         }
-        .deeper(frame, Some(&leads));
+        .at_level(frame, Some(&leads), depth);
         let mut report = Report::new();
         let s = self.hider.shade_blocks(
             &self.prims[prim],
