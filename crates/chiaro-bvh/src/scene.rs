@@ -124,9 +124,13 @@ impl Scene {
                 }
             }
         }
+        let alone = triangles.is_empty()
+            && instances.len() == 1
+            && instances[0].object_from_world == affine(&Matrix4::IDENTITY);
         Accel {
             triangles: Triangles::new(&triangles, &ids),
             instances: Instances::new(instances),
+            alone,
         }
     }
 }
@@ -207,6 +211,11 @@ struct Instance {
 pub struct Accel {
     triangles: Triangles,
     instances: Instances,
+    /// Whether the scene is one instance, unmoved, and nothing else: a ray goes straight
+    /// into its tree, as it would after walking this one's root and leaf and moving the
+    /// ray by the identity (a tenth of the walk of `rays_hd`'s rays, a scene of one ray
+    /// mask).
+    alone: bool,
 }
 
 /// Traversal's stack entries kept in place; a deeper walk (a tree far from balanced) goes
@@ -246,6 +255,16 @@ impl Accel {
     /// height field, half as many more coherent rays a second, a tenth more incoherent; the
     /// same hits.
     fn traverse(&self, ray: &Ray, any: bool) -> Option<Hit> {
+        if self.alone {
+            let inst = &self.instances.list[0];
+            if inst.mask & ray.mask == 0 {
+                return None;
+            }
+            return inst.of.traverse(ray, any).map(|h| Hit {
+                instance: Some(inst.geometry),
+                ..h
+            });
+        }
         #[cfg(target_arch = "x86_64")]
         if chiaro_math::cpu::avx2() {
             // SAFETY: the processor has the features `traverse_avx2` is compiled for.
