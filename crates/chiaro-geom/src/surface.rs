@@ -181,7 +181,10 @@ impl Surface {
         Factors(f)
     }
 
-    /// The point whose factors along `u` and `v` are `fu` and `fv`.
+    /// The point whose factors along `u` and `v` are `fu` and `fv`. Inlined into the
+    /// dicer's loop: called, its result came back through memory and was read wider than
+    /// it was written, a stall a point (a third of dicing a ray hit's block).
+    #[inline(always)]
     pub fn combine(&self, fu: &Factors, fv: &Factors) -> Sample {
         let (fu, fv) = (&fu.0, &fv.0);
         let (st, ct, tm) = (fu[0], fu[1], fu[2]);

@@ -927,10 +927,10 @@ fn a_ray_hit_knows_its_depth_and_environment_traces_when_named_raytrace() {
     assert_eq!(
         stderr.matches("warning").count(),
         1,
-        "one word on \"samples\": {stderr}"
+        "one word on \"label\": {stderr}"
     );
     assert!(
-        stderr.contains("envmirror.sl:5: warning: environment() does not heed \"samples\" yet"),
+        stderr.contains("envmirror.sl:5: warning: environment() does not heed \"label\" yet"),
         "{stderr}"
     );
     let p = read_float_tiff(&out.join("rayinfo.tif"));
@@ -1216,4 +1216,25 @@ fn camera_rays_see_what_the_reyes_hider_sees() {
         .sum::<f32>()
         / traced.px.len() as f32;
     assert!(apart < 0.002, "the traced picture is {apart} from REYES's");
+}
+
+/// `"samples"` and `"samplecone"` of `trace()` and `transmission()` (`testsuite/rays/blur`):
+/// 256 rays from one point over a cone of half-angle 0.8 meet a disk that fills the cone
+/// up to `atan(0.5)`: the share of the cone's solid angle it covers comes back as white
+/// from `trace()` and is taken from the light `transmission()` lets through; a cone
+/// inside the disk's is all white. Within 0.015: the rays are stratified (a few of 256
+/// either way) and the disk is met as some twenty facets, its area 1.6% short.
+#[test]
+fn sampled_rays_spread_evenly_over_their_cone() {
+    let out = render("rays/blur");
+    let share = (1.0 - 0.5f32.atan().cos()) / (1.0 - 0.8f32.cos());
+    for (picture, want) in [
+        ("traced.tif", share),
+        ("shadowed.tif", 1.0 - share),
+        ("narrow.tif", 1.0),
+    ] {
+        let p = read_float_tiff(&out.join(picture));
+        assert_eq!((p.w, p.h), (8, 8));
+        check(&p.px, p.w, 0.015, |_, _| [want, want, want, 1.0]);
+    }
 }

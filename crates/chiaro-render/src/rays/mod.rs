@@ -10,6 +10,7 @@
 //! camera turned to face it, `ShadingRate` pixels a micropolygon.
 
 mod camera;
+mod cone;
 mod gather;
 mod trace;
 mod volumes;
@@ -45,6 +46,15 @@ const COARSER: usize = 8;
 /// The most, in pixels where a piece is nearest the camera, that the facets rays meet may
 /// stray from the surface they stand for (see `flat_enough`).
 const FLATNESS: f32 = 0.25;
+
+/// The most, for its length, that a facet's edge may stray from the surface whatever the
+/// camera sees of it: a circle's arc of 18°, some twenty facets round (see `flat_enough`).
+const SHAPE: f32 = 0.04;
+
+/// The fewest facets along a direction at which the straying for their length is
+/// measured: below, a closed curve's chord can vanish (a sphere's two facets meet at both
+/// ends).
+const SHAPE_FROM: usize = 4;
 
 /// A grid rays meet: the piece it was diced from, its micropolygons across `u` and `v`,
 /// and the parameter steps of a micropolygon at the camera's rate, the size of the grid a
@@ -284,6 +294,12 @@ fn rate(piece: &Piece, m: &Matrix4, camera: &Camera, shading_rate: f32) -> (usiz
 /// keeps its coarse facets, a disk thirty pixels across is not met as a square. The
 /// straying is measured once, at `start`: on a smooth surface it falls as the square of
 /// the facets' count, which says how many make it flat enough.
+///
+/// Whatever the camera's dicing, facets also keep to the surface's shape: each strays
+/// from it by at most `SHAPE` of its length (a circle in some twenty facets), so a sphere a
+/// pixel wide is still round to the rays that leave from beside it or that a mirror
+/// brings near (it was two facets, which no ray met). That share falls as the count, and
+/// is measured at four facets at least, where it does.
 fn flat_enough(
     piece: &Piece,
     m: &Matrix4,
@@ -291,7 +307,14 @@ fn flat_enough(
     start: (usize, usize),
     most: (usize, usize),
 ) -> (usize, usize) {
-    let (eu, ev) = straying(piece, m, start);
+    let measured = straying(piece, m, start);
+    let shaped = (start.0.max(SHAPE_FROM), start.1.max(SHAPE_FROM));
+    let on_screen = measured.off;
+    let in_shape = if shaped == start {
+        measured.share
+    } else {
+        straying(piece, m, shaped).share
+    };
     let finer = |k: usize, e: f32, most: usize| {
         let over = e * pixels / FLATNESS;
         if over > 1.0 {
@@ -300,13 +323,32 @@ fn flat_enough(
             k
         }
     };
-    (finer(start.0, eu, most.0), finer(start.1, ev, most.1))
+    let round = |k: usize, at: usize, share: f32| {
+        let over = share / SHAPE;
+        if over > 1.0 {
+            ((at as f32 * over).ceil() as usize).clamp(k, MOST.max(k))
+        } else {
+            k
+        }
+    };
+    (
+        finer(start.0, on_screen.0, most.0).max(round(start.0, shaped.0, in_shape.0)),
+        finer(start.1, on_screen.1, most.1).max(round(start.1, shaped.1, in_shape.1)),
+    )
 }
 
-/// How far the surface strays from facets `(ku, kv)` across a piece, in camera space:
-/// the most an edge's middle lies off its chord, along `u` and along `v`. A facet whose
-/// edges are straight but whose middle lies off (a twisted patch) counts along both.
-fn straying(piece: &Piece, m: &Matrix4, (ku, kv): (usize, usize)) -> (f32, f32) {
+/// How far facets stray from the surface they stand for, along `u` and along `v`: in
+/// camera space, and as a share of the facets' edges.
+struct Straying {
+    off: (f32, f32),
+    share: (f32, f32),
+}
+
+/// How far the surface strays from facets `(ku, kv)` across a piece: the most an edge's
+/// middle lies off its chord, along `u` and along `v`, and the most for its chord's
+/// length. A facet whose edges are straight but whose middle lies off (a twisted patch)
+/// counts along both.
+fn straying(piece: &Piece, m: &Matrix4, (ku, kv): (usize, usize)) -> Straying {
     let (nu, nv) = (2 * ku + 1, 2 * kv + 1);
     let d = piece.dice(nu, nv);
     let n = nu * nv;
@@ -318,22 +360,29 @@ fn straying(piece: &Piece, m: &Matrix4, (ku, kv): (usize, usize)) -> (f32, f32) 
         .collect();
     d.recycle();
     let at = |i: usize, j: usize| points[j * nu + i];
-    // How far `p` lies from the mean of `ends`.
+    let length = |a: [f32; 3], b: [f32; 3]| {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    };
+    // How far `p` lies from the mean of `ends`, and that for the span between the first
+    // and last of them (none where they meet).
     let off = |p: [f32; 3], ends: &[[f32; 3]]| {
         let k = ends.len() as f32;
         let e: [f32; 3] =
             std::array::from_fn(|c| p[c] - ends.iter().map(|x| x[c]).sum::<f32>() / k);
-        (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt()
+        let e = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+        let span = length(ends[0], ends[ends.len() - 1]);
+        (e, if span > 0.0 { e / span } else { 0.0 })
     };
-    let (mut eu, mut ev, mut middle) = (0.0f32, 0.0f32, 0.0f32);
+    let most = |(a, b): (f32, f32), (c, d): (f32, f32)| (a.max(c), b.max(d));
+    let (mut eu, mut ev, mut middle) = ((0.0f32, 0.0f32), (0.0f32, 0.0f32), (0.0f32, 0.0f32));
     for j in (0..nv).step_by(2) {
         for i in (1..nu).step_by(2) {
-            eu = eu.max(off(at(i, j), &[at(i - 1, j), at(i + 1, j)]));
+            eu = most(eu, off(at(i, j), &[at(i - 1, j), at(i + 1, j)]));
         }
     }
     for j in (1..nv).step_by(2) {
         for i in (0..nu).step_by(2) {
-            ev = ev.max(off(at(i, j), &[at(i, j - 1), at(i, j + 1)]));
+            ev = most(ev, off(at(i, j), &[at(i, j - 1), at(i, j + 1)]));
         }
         for i in (1..nu).step_by(2) {
             let corners = [
@@ -342,13 +391,15 @@ fn straying(piece: &Piece, m: &Matrix4, (ku, kv): (usize, usize)) -> (f32, f32) 
                 at(i - 1, j + 1),
                 at(i + 1, j + 1),
             ];
-            middle = middle.max(off(at(i, j), &corners));
+            middle = most(middle, off(at(i, j), &corners));
         }
     }
-    if eu.max(ev) < middle {
-        (middle, middle)
-    } else {
-        (eu, ev)
+    if eu.0.max(ev.0) < middle.0 {
+        (eu, ev) = (middle, middle);
+    }
+    Straying {
+        off: (eu.0, ev.0),
+        share: (eu.1, ev.1),
     }
 }
 
@@ -626,16 +677,35 @@ mod tests {
         let m = Matrix4::IDENTITY;
         let (ku, kv) = flat_enough(&disk, &m, 16.0, (4, 1), (100, 100));
         assert_eq!(kv, 1);
-        let (eu, _) = straying(&disk, &m, (ku, kv));
+        let eu = straying(&disk, &m, (ku, kv)).off.0;
         assert!(
             eu * 16.0 <= FLATNESS,
             "{ku} facets stray {} pixels",
             eu * 16.0
         );
-        assert!(ku < 40, "{ku} facets where about 18 do");
-        // Never finer than the camera's own dicing.
-        assert_eq!(flat_enough(&disk, &m, 16.0, (4, 1), (8, 8)), (8, 1));
+        assert!(ku < 40, "{ku} facets where about 20 do");
         let square = unit_square();
         assert_eq!(flat_enough(&square, &m, 1000.0, (2, 3), (100, 100)), (2, 3));
+    }
+
+    /// A disk a pixel wide (its camera dicing one facet each way) is still met as a
+    /// round one, each facet's edge straying from the rim by at most `SHAPE` of its
+    /// length: about twenty facets round, where two met no ray.
+    #[test]
+    fn facets_keep_to_the_shape_of_a_surface_the_camera_sees_small() {
+        let disk = Piece::whole(
+            chiaro_geom::Surface::Disk {
+                height: 0.0,
+                radius: 1.0,
+                thetamax: 360.0,
+            },
+            Vec::new(),
+        );
+        let m = Matrix4::IDENTITY;
+        let (ku, kv) = flat_enough(&disk, &m, 0.5, (1, 1), (1, 1));
+        assert_eq!(kv, 1, "the radial lines are straight");
+        assert!((18..26).contains(&ku), "{ku} facets round the rim");
+        let share = straying(&disk, &m, (ku, kv)).share.0;
+        assert!(share <= SHAPE, "{ku} facets stray {share} of their length");
     }
 }

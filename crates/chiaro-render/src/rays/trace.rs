@@ -11,7 +11,8 @@
 //! `transmission(Psrc, Pdst)` and `visibility(Psrc, Pdst)`: 1 where nothing that casts
 //! shadows lies between the two points, 0 where something does (an any-hit ray, the first
 //! hit ends it). `environment("raytrace", R)` is `trace(P, R)`. Of the optional parameters
-//! (PRMan 11-13), `"bias"` and `"maxdist"` are heeded; the others are said once.
+//! (PRMan 11-13), `"bias"`, `"maxdist"`, `"samples"` and `"samplecone"` (`Blur`) are
+//! heeded; the others are said once.
 
 use std::sync::atomic::Ordering::Relaxed;
 
@@ -20,8 +21,10 @@ use chiaro_geom::Piece;
 use chiaro_math::buffers;
 use chiaro_vm::{Grid, Lanes, Layout, RendererCall, Report, Src};
 
+use super::cone::{frame_around, in_cone, Spread};
 use super::{RayObject, RayScene};
 use crate::aov::Channel;
+use crate::hammersley;
 use crate::reyes::{Hider, Primitive, Surfaced};
 use crate::scene::FrameServices;
 
@@ -46,6 +49,11 @@ pub(crate) struct Tracer<'a> {
 
 /// The most filtering surfaces a shadow ray passes through; behind more it is dark.
 const MOST_FILTERS: usize = 64;
+
+/// What sets the rotation of each point's `"samples"` apart for `trace()` and for
+/// `transmission()` (so a point's reflection and its shadow do not share a pattern).
+const TRACE_SALT: u32 = 0x7472_6163;
+const TRANSMISSION_SALT: u32 = 0x7472_6e73;
 
 /// A ray's hit made ready to shade: the lane that cast it (or for `gather`, its slot
 /// among the loop's rays), the primitive met, the piece of one micropolygon around the
@@ -123,18 +131,25 @@ pub(super) struct Reach<'a> {
 }
 
 impl<'a> Reach<'a> {
-    /// The parameters of `call` from argument `first` on.
-    fn of(call: &mut RendererCall<'a>, first: usize) -> Reach<'a> {
+    /// The parameters of `call` from argument `first` on, and how its rays spread.
+    fn of(call: &mut RendererCall<'a>, first: usize) -> (Reach<'a>, Blur<'a>) {
         let mut reach = Reach::new();
+        let mut blur = Blur::default();
         for (name, value) in optional(&call.args, &call.strings, first) {
-            if !reach.heeds(&name, value) {
-                call.said.push(format!(
-                    "{}() does not heed \"{name}\" yet (Chiaro casts one ray a point, against everything visible to rays)",
-                    call.function
-                ));
+            match name.as_str() {
+                "samples" => blur.samples = Some(value),
+                "samplecone" => blur.cone = Some(value),
+                _ => {
+                    if !reach.heeds(&name, value) {
+                        call.said.push(format!(
+                            "{}() does not heed \"{name}\" yet (its rays meet everything visible to them)",
+                            call.function
+                        ));
+                    }
+                }
             }
         }
-        reach
+        (reach, blur)
     }
 
     pub(super) fn new() -> Reach<'a> {
@@ -166,6 +181,45 @@ impl<'a> Reach<'a> {
     }
 }
 
+/// The most rays a point that `"samples"` may ask for.
+const MOST_SAMPLES: f32 = 1024.0;
+
+/// `"samples"` and `"samplecone"` of `trace()` and `transmission()` (PRMan 11-13): rays a
+/// point, spread evenly over the solid angle of the cone of that half-angle (radians)
+/// around the call's direction, stratified and rotated per point (`hammersley.rs`), and
+/// their answers averaged: blurred reflections, soft shadows from a point. One ray along
+/// the direction by default.
+#[derive(Default)]
+struct Blur<'a> {
+    samples: Option<Src<'a>>,
+    cone: Option<Src<'a>>,
+}
+
+impl Blur<'_> {
+    /// The directions of `lane`'s rays from `org` around `d`, as long as `d` (`d` itself
+    /// without a cone), told apart from another call's by `salt`.
+    fn directions(&self, lane: usize, org: [f32; 3], d: [f32; 3], salt: u32) -> Vec<[f32; 3]> {
+        let rays = self.samples.map_or(1, |s| {
+            s.get::<1>(lane)[0].round().clamp(1.0, MOST_SAMPLES) as usize
+        });
+        let angle = self.cone.map_or(0.0, |c| {
+            c.get::<1>(lane)[0].clamp(0.0, std::f32::consts::PI)
+        });
+        let axes = frame_around(d).filter(|_| angle > 0.0);
+        let Some(axes) = axes else {
+            return vec![d; rays];
+        };
+        let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let by = hammersley::rotation(org, salt);
+        (0..rays as u32)
+            .map(|r| {
+                let square = hammersley::rotated(hammersley::base(r, rays as u32), by);
+                in_cone(axes, angle.cos(), Spread::Uniform, square).map(|x| x * length)
+            })
+            .collect()
+    }
+}
+
 /// The points a call's loop visits.
 pub(super) fn visited(lanes: Lanes<'_>) -> Vec<usize> {
     match lanes {
@@ -186,7 +240,7 @@ impl<'a> Tracer<'a> {
     pub(crate) fn trace(&self, call: &mut RendererCall<'_>, frame: &mut FrameServices<'_>) {
         let n = call.grid.len();
         let lanes = visited(call.lanes);
-        let reach = Reach::of(call, 2);
+        let (reach, blur) = Reach::of(call, 2);
         let (Some((_, from)), Some((_, along))) = (call.args.first(), call.args.get(1)) else {
             return;
         };
@@ -217,6 +271,8 @@ impl<'a> Tracer<'a> {
             None => (lanes, Vec::new()),
         };
         let mut met = Vec::with_capacity(casting.len());
+        // What each of a point's rays adds to its answer.
+        let mut weight = vec![0.0f32; n];
         let mut cast = 0;
         for &lane in &casting {
             let (org, d) = (from.get::<3>(lane), along.get::<3>(lane));
@@ -224,23 +280,27 @@ impl<'a> Tracer<'a> {
             if !(length > 0.0 && length.is_finite() && org.iter().all(|x| x.is_finite())) {
                 continue;
             }
-            let ray = Ray {
-                org,
-                dir: d.map(|x| x / length),
-                tnear: reach.bias(lane, rays.bias),
-                tfar: reach.far(lane),
-                mask: super::TRACE,
-            };
-            cast += 1;
-            if let Some(hit) = self.scene.accel.intersect(&ray) {
-                let (piece, corner, prim) = self.scene.around(&hit);
-                met.push(Met {
-                    lane,
-                    prim,
-                    piece,
-                    corner,
-                    origin: org,
-                });
+            let directions = blur.directions(lane, org, d.map(|x| x / length), TRACE_SALT);
+            weight[lane] = 1.0 / directions.len() as f32;
+            for dir in directions {
+                let ray = Ray {
+                    org,
+                    dir,
+                    tnear: reach.bias(lane, rays.bias),
+                    tfar: reach.far(lane),
+                    mask: super::TRACE,
+                };
+                cast += 1;
+                if let Some(hit) = self.scene.accel.intersect(&ray) {
+                    let (piece, corner, prim) = self.scene.around(&hit);
+                    met.push(Met {
+                        lane,
+                        prim,
+                        piece,
+                        corner,
+                        origin: org,
+                    });
+                }
             }
         }
         let counts = &self.scene.counts;
@@ -253,7 +313,7 @@ impl<'a> Tracer<'a> {
             let hits = 4 * group.len();
             for (b, m) in group.iter().enumerate() {
                 for k in 0..comps {
-                    out[k * plane + m.lane] = s.ci[k * hits + 4 * b + m.corner];
+                    out[k * plane + m.lane] += weight[m.lane] * s.ci[k * hits + 4 * b + m.corner];
                 }
             }
             s.recycle();
@@ -272,7 +332,7 @@ impl<'a> Tracer<'a> {
     pub(crate) fn transmission(&self, call: &mut RendererCall<'_>) {
         let n = call.grid.len();
         let lanes = visited(call.lanes);
-        let reach = Reach::of(call, 2);
+        let (reach, blur) = Reach::of(call, 2);
         let (Some((_, from)), Some((_, to))) = (call.args.first(), call.args.get(1)) else {
             return;
         };
@@ -293,14 +353,24 @@ impl<'a> Tracer<'a> {
             let light = if length <= 2.0 * bias || !length.is_finite() || hidden(call.grid, lane) {
                 [1.0; 3]
             } else {
-                cast += 1;
-                self.through(Ray {
-                    org,
-                    dir,
-                    tnear: bias / length,
-                    tfar: (1.0 - bias / length).min(reach.far(lane) / length),
-                    mask: super::SHADOW,
-                })
+                // Each ray as long as the segment, so its parameter runs from 0 to 1.
+                let directions = blur.directions(lane, org, dir, TRANSMISSION_SALT);
+                let share = 1.0 / directions.len() as f32;
+                let mut light = [0.0; 3];
+                for d in directions {
+                    cast += 1;
+                    let through = self.through(Ray {
+                        org,
+                        dir: d,
+                        tnear: bias / length,
+                        tfar: (1.0 - bias / length).min(reach.far(lane) / length),
+                        mask: super::SHADOW,
+                    });
+                    for k in 0..3 {
+                        light[k] += share * through[k];
+                    }
+                }
+                light
             };
             for k in 0..comps {
                 out[k * plane + lane] = light[k];

@@ -2,6 +2,6 @@
 surface envmirror()
 {
     vector R = reflect(normalize(I), normalize(N));
-    Ci = color environment("raytrace", R, "bias", 0.001, "samples", 4);
+    Ci = color environment("raytrace", R, "bias", 0.001, "label", "mirror");
     Oi = 1;
 }
