@@ -641,6 +641,18 @@ mod tests {
         )
     }
 
+    /// The disk of radius 1 round the z axis.
+    fn unit_disk() -> Piece {
+        Piece::whole(
+            chiaro_geom::Surface::Disk {
+                height: 0.0,
+                radius: 1.0,
+                thetamax: 360.0,
+            },
+            Vec::new(),
+        )
+    }
+
     #[test]
     fn a_grid_too_big_is_split_into_parts_that_fit() {
         let piece = unit_square();
@@ -664,14 +676,7 @@ mod tests {
 
     #[test]
     fn facets_are_made_fine_enough_to_lie_a_quarter_pixel_from_a_curved_surface() {
-        let disk = Piece::whole(
-            chiaro_geom::Surface::Disk {
-                height: 0.0,
-                radius: 1.0,
-                thetamax: 360.0,
-            },
-            Vec::new(),
-        );
+        let disk = unit_disk();
         // A disk 32 pixels across: four facets round it would stray almost 5 pixels from
         // its rim; the radial lines (along v) are straight and keep one.
         let m = Matrix4::IDENTITY;
@@ -693,14 +698,7 @@ mod tests {
     /// length: about twenty facets round, where two met no ray.
     #[test]
     fn facets_keep_to_the_shape_of_a_surface_the_camera_sees_small() {
-        let disk = Piece::whole(
-            chiaro_geom::Surface::Disk {
-                height: 0.0,
-                radius: 1.0,
-                thetamax: 360.0,
-            },
-            Vec::new(),
-        );
+        let disk = unit_disk();
         let m = Matrix4::IDENTITY;
         let (ku, kv) = flat_enough(&disk, &m, 0.5, (1, 1), (1, 1));
         assert_eq!(kv, 1, "the radial lines are straight");
