@@ -1238,3 +1238,29 @@ fn sampled_rays_spread_evenly_over_their_cone() {
         check(&p.px, p.w, 0.015, |_, _| [want, want, want, 1.0]);
     }
 }
+
+/// `trace()` goes on past a surface that lets light through (`testsuite/rays/continuation`):
+/// through the half-transparent green it brings back the green over half the red wall
+/// behind, beside it the red alone (the colours shaded at a window's points, so a
+/// micropolygon either side of the green's edge at x = 16 blends them).
+#[test]
+fn traced_rays_go_on_through_what_lets_light_through() {
+    let out = render("rays/continuation");
+    let p = read_float_tiff(&out.join("continuation.tif"));
+    assert_eq!((p.w, p.h), (32, 24));
+    for (i, px) in p.px.iter().enumerate() {
+        let want = match i % p.w {
+            0..=14 => [0.5, 0.5, 0.0, 1.0],
+            18.. => [1.0, 0.0, 0.0, 1.0],
+            _ => continue,
+        };
+        for k in 0..4 {
+            assert!(
+                (px[k] - want[k]).abs() < 1e-5,
+                "pixel {i} channel {k}: {} where {} was expected",
+                px[k],
+                want[k]
+            );
+        }
+    }
+}

@@ -16,25 +16,12 @@ use chiaro_bvh::Ray;
 use chiaro_math::{Matrix4, Point3};
 use chiaro_ri::{Ctx, ParamList};
 
-use super::trace::Met;
+use super::trace::{batches, Met, BATCH, DARK, MOST_LAYERS, PAST};
 use super::{Tracer, CAMERA};
 use crate::camera::Camera;
 use crate::samples::{Fragment, Samples};
 use crate::scene::{FrameServices, Renderer};
 use crate::state::Sides;
-
-/// The most surfaces a camera ray goes through; what lies behind more is not seen.
-const MOST_LAYERS: usize = 64;
-
-/// Hits shaded in one run of a primitive's shaders: a bucket's samples can meet one
-/// primitive tens of thousands of times, and a run's registers grow with its points.
-const BATCH: usize = 1024;
-
-/// How far past a hit, for its distance, a camera ray goes on.
-const PAST: f32 = 1e-5;
-
-/// Below this much light let through from beyond, a camera ray stops.
-const DARK: f32 = 1e-4;
 
 /// How the camera's rays leave the eye.
 pub(crate) struct Eye<'a> {
@@ -170,16 +157,9 @@ impl Tracer<'_> {
         let (hits, distances): (Vec<Met>, Vec<f32>) = met.into_iter().unzip();
         let width = crate::aov::width(channels);
         let mut onward = Vec::new();
-        let mut start = 0;
-        while start < hits.len() {
-            let prim = hits[start].prim;
-            let end = (start..hits.len())
-                .take(BATCH)
-                .take_while(|&i| hits[i].prim == prim)
-                .last()
-                .map_or(start + 1, |i| i + 1);
-            let (batch, ts) = (&hits[start..end], &distances[start..end]);
-            start = end;
+        for range in batches(&hits, BATCH) {
+            let prim = hits[range.start].prim;
+            let (batch, ts) = (&hits[range.clone()], &distances[range]);
             let s = self.shade_at(batch, Some(channels), frame, 0);
             let n = 4 * batch.len();
             let a = self.prims[prim].attributes;

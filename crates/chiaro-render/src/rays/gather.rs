@@ -21,15 +21,11 @@ use chiaro_bvh::Ray;
 use chiaro_vm::{GatherOutput, Gathered, Layout, RendererCall};
 
 use super::cone::{frame_around, in_cone, Spread};
-use super::trace::{optional, visited, Met, Reach};
+use super::trace::{batches, optional, visited, Met, Reach, BATCH};
 use super::Tracer;
 use crate::aov::Channel;
 use crate::hammersley;
 use crate::scene::FrameServices;
-
-/// Hits shaded in one run of a primitive's shaders at most, so a loop of many rays over a
-/// big grid does not shade one enormous grid.
-const BATCH: usize = 1024;
 
 /// What one output of the loop reads.
 #[derive(Clone, PartialEq)]
@@ -279,39 +275,38 @@ impl Tracer<'_> {
             return;
         }
         met.sort_by_key(|m| (m.prim, m.lane));
-        for group in met.chunk_by(|a, b| a.prim == b.prim) {
-            for batch in group.chunks(BATCH) {
-                let mut s = self.shade(batch, shaded.then_some(&channels[..]), frame);
-                if shaded {
-                    self.through_volumes(batch, &mut s, frame);
-                }
-                let points = 4 * batch.len();
-                for (o, out) in outputs.iter().zip(values.iter_mut()) {
-                    let (Some((source, comps)), Some(out)) = (o, out) else {
-                        continue;
-                    };
-                    let (from, start) = match source {
-                        Source::Position => (&s.p, 0),
-                        Source::Normal => (&s.ng, 0),
-                        Source::Colour => (&s.ci, 0),
-                        Source::Opacity => (&s.oi, 0),
-                        Source::Variable(name) => {
-                            let c = channels.iter().find(|c| c.name == *name);
-                            (&s.aov, c.map_or(0, |c| c.offset * points))
-                        }
-                        Source::Origin | Source::Direction | Source::Length => continue,
-                    };
-                    for (b, m) in batch.iter().enumerate() {
-                        let (r, lane) = (m.lane / n, m.lane % n);
-                        let i = 4 * b + m.corner;
-                        for k in 0..*comps {
-                            out.values[(r * comps + k) * n + lane] =
-                                from.get(start + k * points + i).copied().unwrap_or(0.0);
-                        }
+        for range in batches(met, BATCH) {
+            let batch = &met[range];
+            let mut s = self.shade(batch, shaded.then_some(&channels[..]), frame);
+            if shaded {
+                self.through_volumes(batch, &mut s, frame);
+            }
+            let points = 4 * batch.len();
+            for (o, out) in outputs.iter().zip(values.iter_mut()) {
+                let (Some((source, comps)), Some(out)) = (o, out) else {
+                    continue;
+                };
+                let (from, start) = match source {
+                    Source::Position => (&s.p, 0),
+                    Source::Normal => (&s.ng, 0),
+                    Source::Colour => (&s.ci, 0),
+                    Source::Opacity => (&s.oi, 0),
+                    Source::Variable(name) => {
+                        let c = channels.iter().find(|c| c.name == *name);
+                        (&s.aov, c.map_or(0, |c| c.offset * points))
+                    }
+                    Source::Origin | Source::Direction | Source::Length => continue,
+                };
+                for (b, m) in batch.iter().enumerate() {
+                    let (r, lane) = (m.lane / n, m.lane % n);
+                    let i = 4 * b + m.corner;
+                    for k in 0..*comps {
+                        out.values[(r * comps + k) * n + lane] =
+                            from.get(start + k * points + i).copied().unwrap_or(0.0);
                     }
                 }
-                s.recycle();
             }
+            s.recycle();
         }
     }
 }

@@ -6,7 +6,8 @@
 //! Hits shade further rays one level deeper, up to `Option "trace" "maxdepth"` and the
 //! calling surface's `Attribute "trace" "maxspeculardepth"`; beyond, and where a ray meets
 //! nothing, the colour is black, as in PRMan. What a hit brings back crosses the volume of
-//! the side of the surface it meets (`volumes`).
+//! the side of the surface it meets (`volumes`). A ray goes on past a surface whose `Oi` is
+//! under 1, as PRMan's do, what it meets beyond weighed by what that surface lets through.
 //!
 //! `transmission(Psrc, Pdst)` and `visibility(Psrc, Pdst)`: 1 where nothing that casts
 //! shadows lies between the two points, 0 where something does (an any-hit ray, the first
@@ -108,6 +109,47 @@ impl RayScene {
         let piece = Piece { u, v, ..p.clone() };
         (piece, 2 * cv + cu, object.prim)
     }
+}
+
+/// A ray of `trace()` on its way: the point it answers for, where its segment starts
+/// (the origin, or the surface it went on past), its share of the point's answer and what
+/// the surfaces it went through let through of what it meets next.
+pub(super) struct Onward {
+    lane: usize,
+    ray: Ray,
+    from: [f32; 3],
+    share: f32,
+    through: [f32; 3],
+}
+
+/// The most surfaces a ray goes on through (PRMan's ray continuation); what lies behind
+/// more is black.
+pub(super) const MOST_LAYERS: usize = 64;
+
+/// How far past a hit, for its distance, a ray goes on.
+pub(super) const PAST: f32 = 1e-5;
+
+/// Below this much light let through from beyond, a ray stops.
+pub(super) const DARK: f32 = 1e-4;
+
+/// Hits shaded in one run of a primitive's shaders at most: a point can cast hundreds of
+/// rays (`"samples"`), and a run's registers grow with its points.
+pub(super) const BATCH: usize = 1024;
+
+/// The runs of `hits` (sorted by primitive) shaded together: one primitive's, `most` at
+/// most.
+pub(super) fn batches(hits: &[Met], most: usize) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    while start < hits.len() {
+        let prim = hits[start].prim;
+        let end = (start..hits.len().min(start + most))
+            .find(|&i| hits[i].prim != prim)
+            .unwrap_or(hits.len().min(start + most));
+        out.push(start..end);
+        start = end;
+    }
+    out
 }
 
 /// The optional parameters of a call from argument `first` on (`args` and `strings` as
@@ -270,10 +312,7 @@ impl<'a> Tracer<'a> {
                 .partition(|&&i| leads[i] == i || !active(leads[i])),
             None => (lanes, Vec::new()),
         };
-        let mut met = Vec::with_capacity(casting.len());
-        // What each of a point's rays adds to its answer.
-        let mut weight = vec![0.0f32; n];
-        let mut cast = 0;
+        let mut onward = Vec::with_capacity(casting.len());
         for &lane in &casting {
             let (org, d) = (from.get::<3>(lane), along.get::<3>(lane));
             let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
@@ -281,42 +320,28 @@ impl<'a> Tracer<'a> {
                 continue;
             }
             let directions = blur.directions(lane, org, d.map(|x| x / length), TRACE_SALT);
-            weight[lane] = 1.0 / directions.len() as f32;
+            let share = 1.0 / directions.len() as f32;
             for dir in directions {
-                let ray = Ray {
-                    org,
-                    dir,
-                    tnear: reach.bias(lane, rays.bias),
-                    tfar: reach.far(lane),
-                    mask: super::TRACE,
-                };
-                cast += 1;
-                if let Some(hit) = self.scene.accel.intersect(&ray) {
-                    let (piece, corner, prim) = self.scene.around(&hit);
-                    met.push(Met {
-                        lane,
-                        prim,
-                        piece,
-                        corner,
-                        origin: org,
-                    });
-                }
+                onward.push(Onward {
+                    lane,
+                    ray: Ray {
+                        org,
+                        dir,
+                        tnear: reach.bias(lane, rays.bias),
+                        tfar: reach.far(lane),
+                        mask: super::TRACE,
+                    },
+                    from: org,
+                    share,
+                    through: [1.0; 3],
+                });
             }
         }
-        let counts = &self.scene.counts;
-        counts.traced.fetch_add(cast, Relaxed);
-        counts.hits.fetch_add(met.len(), Relaxed);
-        met.sort_by_key(|m| (m.prim, m.lane));
-        for group in met.chunk_by(|a, b| a.prim == b.prim) {
-            let mut s = self.shade(group, Some(&[]), frame);
-            self.through_volumes(group, &mut s, frame);
-            let hits = 4 * group.len();
-            for (b, m) in group.iter().enumerate() {
-                for k in 0..comps {
-                    out[k * plane + m.lane] += weight[m.lane] * s.ci[k * hits + 4 * b + m.corner];
-                }
+        for _ in 0..MOST_LAYERS {
+            if onward.is_empty() {
+                break;
             }
-            s.recycle();
+            onward = self.trace_layer(onward, (&mut out[..], plane, comps), frame);
         }
         if let Some(leads) = self.leads {
             for i in following {
@@ -325,6 +350,73 @@ impl<'a> Tracer<'a> {
                 }
             }
         }
+    }
+
+    /// Casts `trace()`'s rays, adds what they meet to the result (`out`, `comps` planes of
+    /// `plane` floats), and gives back those that go on past a surface letting light
+    /// through, as PRMan continues them: from the hit, on along the ray, with what lies
+    /// behind weighed by one less the surface's `Oi`.
+    fn trace_layer(
+        &self,
+        rays: Vec<Onward>,
+        (out, plane, comps): (&mut [f32], usize, usize),
+        frame: &mut FrameServices<'_>,
+    ) -> Vec<Onward> {
+        let mut met: Vec<(Met, usize, f32)> = Vec::with_capacity(rays.len());
+        for (i, o) in rays.iter().enumerate() {
+            if let Some(hit) = self.scene.accel.intersect(&o.ray) {
+                let (piece, corner, prim) = self.scene.around(&hit);
+                let m = Met {
+                    lane: o.lane,
+                    prim,
+                    piece,
+                    corner,
+                    origin: o.from,
+                };
+                met.push((m, i, hit.t));
+            }
+        }
+        let counts = &self.scene.counts;
+        counts.traced.fetch_add(rays.len(), Relaxed);
+        counts.hits.fetch_add(met.len(), Relaxed);
+        met.sort_by_key(|(m, i, _)| (m.prim, m.lane, *i));
+        let (hits, cast): (Vec<Met>, Vec<(usize, f32)>) =
+            met.into_iter().map(|(m, i, t)| (m, (i, t))).unzip();
+        let mut next = Vec::new();
+        for batch in batches(&hits, BATCH) {
+            let group = &hits[batch.clone()];
+            let mut s = self.shade(group, Some(&[]), frame);
+            self.through_volumes(group, &mut s, frame);
+            let points = 4 * group.len();
+            for (b, (m, &(i, t))) in group.iter().zip(&cast[batch]).enumerate() {
+                let o = &rays[i];
+                let k = 4 * b + m.corner;
+                let mut through = [0.0f32; 3];
+                for c in 0..3 {
+                    let (ci, oi) = (s.ci[c * points + k], s.oi[c * points + k]);
+                    if c < comps {
+                        out[c * plane + m.lane] += o.share * o.through[c] * ci;
+                    }
+                    through[c] = o.through[c] * (1.0 - oi.clamp(0.0, 1.0));
+                }
+                if through.iter().any(|x| *x > DARK) {
+                    let r = &o.ray;
+                    next.push(Onward {
+                        ray: Ray {
+                            // On past the hit by a hundred-thousandth of its distance (the
+                            // triangle test took a hit a rounding past `tnear` again).
+                            tnear: t + t.abs() * PAST,
+                            ..*r
+                        },
+                        from: std::array::from_fn(|c| r.org[c] + t * r.dir[c]),
+                        through,
+                        ..*o
+                    });
+                }
+            }
+            s.recycle();
+        }
+        next
     }
 
     /// Answers `transmission(Psrc, Pdst)` into the call's colour result: unshadowed at the
