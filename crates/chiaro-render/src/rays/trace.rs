@@ -238,27 +238,52 @@ struct Blur<'a> {
 }
 
 impl Blur<'_> {
-    /// The directions of `lane`'s rays from `org` around `d`, as long as `d` (`d` itself
-    /// without a cone), told apart from another call's by `salt`.
-    fn directions(&self, lane: usize, org: [f32; 3], d: [f32; 3], salt: u32) -> Vec<[f32; 3]> {
+    /// How `lane`'s rays from `org` spread around `d`, told apart from another call's by
+    /// `salt`.
+    fn at(&self, lane: usize, org: [f32; 3], d: [f32; 3], salt: u32) -> Spreading {
         let rays = self.samples.map_or(1, |s| {
             s.get::<1>(lane)[0].round().clamp(1.0, MOST_SAMPLES) as usize
         });
         let angle = self.cone.map_or(0.0, |c| {
             c.get::<1>(lane)[0].clamp(0.0, std::f32::consts::PI)
         });
-        let axes = frame_around(d).filter(|_| angle > 0.0);
-        let Some(axes) = axes else {
-            return vec![d; rays];
-        };
-        let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        let by = hammersley::rotation(org, salt);
-        (0..rays as u32)
-            .map(|r| {
-                let square = hammersley::rotated(hammersley::base(r, rays as u32), by);
-                in_cone(axes, angle.cos(), Spread::Uniform, square).map(|x| x * length)
-            })
-            .collect()
+        let cone = frame_around(d).filter(|_| angle > 0.0).map(|axes| Cone {
+            axes,
+            cos_max: angle.cos(),
+            by: hammersley::rotation(org, salt),
+            length: (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
+        });
+        Spreading { rays, d, cone }
+    }
+}
+
+/// One point's rays (`Blur::at`): how many, and their directions, as long as the call's.
+struct Spreading {
+    rays: usize,
+    d: [f32; 3],
+    cone: Option<Cone>,
+}
+
+/// A point's cone: its axes, the cosine of its half-angle, the rotation of the point's
+/// samples, and the length of the call's direction.
+struct Cone {
+    axes: [[f32; 3]; 3],
+    cos_max: f32,
+    by: (f32, f32),
+    length: f32,
+}
+
+impl Spreading {
+    /// Ray `r`'s direction: the call's own without a cone.
+    fn direction(&self, r: usize) -> [f32; 3] {
+        match &self.cone {
+            None => self.d,
+            Some(c) => {
+                let base = hammersley::base(r as u32, self.rays as u32);
+                let square = hammersley::rotated(base, c.by);
+                in_cone(c.axes, c.cos_max, Spread::Uniform, square).map(|x| x * c.length)
+            }
+        }
     }
 }
 
@@ -319,9 +344,10 @@ impl<'a> Tracer<'a> {
             if !(length > 0.0 && length.is_finite() && org.iter().all(|x| x.is_finite())) {
                 continue;
             }
-            let directions = blur.directions(lane, org, d.map(|x| x / length), TRACE_SALT);
-            let share = 1.0 / directions.len() as f32;
-            for dir in directions {
+            let spreading = blur.at(lane, org, d.map(|x| x / length), TRACE_SALT);
+            let share = 1.0 / spreading.rays as f32;
+            for r in 0..spreading.rays {
+                let dir = spreading.direction(r);
                 onward.push(Onward {
                     lane,
                     ray: Ray {
@@ -446,14 +472,14 @@ impl<'a> Tracer<'a> {
                 [1.0; 3]
             } else {
                 // Each ray as long as the segment, so its parameter runs from 0 to 1.
-                let directions = blur.directions(lane, org, dir, TRANSMISSION_SALT);
-                let share = 1.0 / directions.len() as f32;
+                let spreading = blur.at(lane, org, dir, TRANSMISSION_SALT);
+                let share = 1.0 / spreading.rays as f32;
                 let mut light = [0.0; 3];
-                for d in directions {
+                for r in 0..spreading.rays {
                     cast += 1;
                     let through = self.through(Ray {
                         org,
-                        dir: d,
+                        dir: spreading.direction(r),
                         tnear: bias / length,
                         tfar: (1.0 - bias / length).min(reach.far(lane) / length),
                         mask: super::SHADOW,
