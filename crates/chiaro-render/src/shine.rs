@@ -91,8 +91,18 @@ struct Shining<'f> {
 
 impl Shining<'_> {
     /// `shadow("raytrace", Ps)`: 0 where the light is seen from `Ps`, 1 where it is hidden.
+    /// Its shadow-map parameters mean nothing to a ray but `"blur"`, which is said once
+    /// where it asks for soft shadows.
     fn shadow(&mut self, call: &mut RendererCall<'_>) -> bool {
         let n = call.grid.len();
+        let blurred = crate::rays::optional(&call.args, &call.strings, 2)
+            .iter()
+            .any(|(name, v)| name == "blur" && (0..n).any(|i| v.get::<1>(i)[0] > 0.0));
+        if blurred {
+            call.said.push(
+                "shadow(\"raytrace\") does not heed \"blur\" yet: its shadows are sharp (transmission()'s \"samples\" and \"samplecone\" soften them)".into(),
+            );
+        }
         let (Some((_, ps)), Some(l)) = (call.args.get(1), call.global("L")) else {
             return false;
         };

@@ -1264,3 +1264,14 @@ fn traced_rays_go_on_through_what_lets_light_through() {
         }
     }
 }
+
+/// `shadow("raytrace", ...)` with a `"blur"` (`testsuite/rays/shadowblur`): not done yet,
+/// said once, with the shader's line, and the wall is still lit where nothing shadows it.
+#[test]
+fn a_blurred_raytraced_shadow_is_said_to_be_sharp() {
+    let (out, _, stderr) = run("rays/shadowblur", "rays/shadowblur");
+    let said = "shadowdistant.sl:10: warning: shadow(\"raytrace\") does not heed \"blur\" yet";
+    assert_eq!(stderr.matches(said).count(), 1, "{stderr}");
+    let p = read_float_tiff(&out.join("shadowblur.tif"));
+    assert!(p.px.iter().all(|px| px[0] > 0.0 && px[3] == 1.0));
+}

@@ -154,7 +154,7 @@ pub(super) fn batches(hits: &[Met], most: usize) -> Vec<std::ops::Range<usize>> 
 
 /// The optional parameters of a call from argument `first` on (`args` and `strings` as
 /// the call has them): each name and its value.
-pub(super) fn optional<'a>(
+pub(crate) fn optional<'a>(
     args: &[(Layout, Src<'a>)],
     strings: &[Option<String>],
     first: usize,
@@ -229,8 +229,8 @@ const MOST_SAMPLES: f32 = 1024.0;
 /// `"samples"` and `"samplecone"` of `trace()` and `transmission()` (PRMan 11-13): rays a
 /// point, spread evenly over the solid angle of the cone of that half-angle (radians)
 /// around the call's direction, stratified and rotated per point (`hammersley.rs`), and
-/// their answers averaged: blurred reflections, soft shadows from a point. One ray along
-/// the direction by default.
+/// their answers averaged: blurred reflections, soft shadows from a point. Without a cone,
+/// one ray along the direction, whatever `"samples"` says.
 #[derive(Default)]
 struct Blur<'a> {
     samples: Option<Src<'a>>,
@@ -253,6 +253,9 @@ impl Blur<'_> {
             by: hammersley::rotation(org, salt),
             length: (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
         });
+        // Without a cone every ray would be the first: one is cast (the standard shadow
+        // lights ask for 16 of them).
+        let rays = if cone.is_some() { rays } else { 1 };
         Spreading { rays, d, cone }
     }
 }
