@@ -48,26 +48,37 @@ fn back_along(ps: &Src<'_>, l: &Src<'_>, emission: Emission, n: usize) -> Vec<f3
     to
 }
 
+/// An optional parameter passed on to `transmission()`: its name, and the call's arguments
+/// for the name and for the value.
+type Passed<'a> = (&'static str, (Layout, Src<'a>), (Layout, Src<'a>));
+
 /// How much of each point's light arrives, for the points of `lanes`: 1 where nothing that
-/// casts shadows lies between `ps` and `to` (3 planes each), 0 where something does; `None`
+/// casts shadows lies between `ps` and `to` (3 planes each), 0 where something does, with
+/// `transmission()`'s optional parameters `options` (name, its argument, its value); `None`
 /// when the frame traces no shadows.
-fn unshadowed(
+fn unshadowed<'a>(
     frame: &mut dyn RendererServices,
     grid: &chiaro_vm::Grid,
     lanes: Lanes<'_>,
-    ps: &[f32],
-    to: &[f32],
+    (ps, to): (&'a [f32], &'a [f32]),
+    options: &[Passed<'a>],
 ) -> Option<Vec<f32>> {
     let n = grid.len();
     let mut out = buffers::zeros(3 * n);
+    let mut args = vec![
+        (TRIPLE, Src::new(ps, &TRIPLE, n)),
+        (TRIPLE, Src::new(to, &TRIPLE, n)),
+    ];
+    let mut strings = vec![None, None];
+    for (name, at, value) in options {
+        args.extend([*at, *value]);
+        strings.extend([Some((*name).to_owned()), None]);
+    }
     let mut call = RendererCall {
         function: "transmission",
         signature: "c(pp)",
-        args: vec![
-            (TRIPLE, Src::new(ps, &TRIPLE, n)),
-            (TRIPLE, Src::new(to, &TRIPLE, n)),
-        ],
-        strings: vec![None, None],
+        args,
+        strings,
         result: Some((TRIPLE, &mut out)),
         lanes,
         grid,
@@ -91,17 +102,20 @@ struct Shining<'f> {
 
 impl Shining<'_> {
     /// `shadow("raytrace", Ps)`: 0 where the light is seen from `Ps`, 1 where it is hidden.
-    /// Its shadow-map parameters mean nothing to a ray but `"blur"`, which is said once
-    /// where it asks for soft shadows.
+    /// `"samples"` rays spread over a cone of half-angle `"blur"` radians (`transmission()`'s
+    /// `"samplecone"`) soften it, and `"bias"` moves the rays' ends; the shadow-map
+    /// parameters (`"width"`, `"filter"`...) mean nothing to a ray.
     fn shadow(&mut self, call: &mut RendererCall<'_>) -> bool {
         let n = call.grid.len();
-        let blurred = crate::rays::optional(&call.args, &call.strings, 2)
-            .iter()
-            .any(|(name, v)| name == "blur" && (0..n).any(|i| v.get::<1>(i)[0] > 0.0));
-        if blurred {
-            call.said.push(
-                "shadow(\"raytrace\") does not heed \"blur\" yet: its shadows are sharp (transmission()'s \"samples\" and \"samplecone\" soften them)".into(),
-            );
+        let mut options = Vec::new();
+        for j in (2..call.args.len().saturating_sub(1)).step_by(2) {
+            let name = match call.strings.get(j).cloned().flatten().as_deref() {
+                Some("samples") => "samples",
+                Some("blur") => "samplecone",
+                Some("bias") => "bias",
+                _ => continue,
+            };
+            options.push((name, call.args[j], call.args[j + 1]));
         }
         let (Some((_, ps)), Some(l)) = (call.args.get(1), call.global("L")) else {
             return false;
@@ -114,7 +128,13 @@ impl Shining<'_> {
             }
         }
         let to = back_along(ps, &l, self.emission, n);
-        let seen = unshadowed(self.frame, call.grid, call.lanes, &ps_planes, &to);
+        let seen = unshadowed(
+            self.frame,
+            call.grid,
+            call.lanes,
+            (&ps_planes, &to),
+            &options,
+        );
         [ps_planes, to].into_iter().for_each(buffers::give);
         let (Some(seen), Some((layout, out))) = (seen, call.result.as_mut()) else {
             return false;
@@ -189,7 +209,7 @@ fn shadowed(sample: &mut LightSample, query: &LightQuery<'_>, frame: &mut dyn Re
     } else {
         Lanes::Some(&sample.lit)
     };
-    if let Some(seen) = unshadowed(frame, query.grid, lanes, query.p, &to) {
+    if let Some(seen) = unshadowed(frame, query.grid, lanes, (query.p, &to), &[]) {
         for (c, s) in sample.cl.iter_mut().zip(&seen) {
             *c *= s;
         }

@@ -1265,13 +1265,36 @@ fn traced_rays_go_on_through_what_lets_light_through() {
     }
 }
 
-/// `shadow("raytrace", ...)` with a `"blur"` (`testsuite/rays/shadowblur`): not done yet,
-/// said once, with the shader's line, and the wall is still lit where nothing shadows it.
+/// `shadow("raytrace", ...)` with a `"blur"` (`testsuite/rays/shadowblur`): the wall is
+/// dark where the whole cone of rays back to the light meets the half-plane, lit where none
+/// does, and as lit either side of the edge as the other is dark, the penumbra between
+/// `x = ±tan 0.5`.
 #[test]
-fn a_blurred_raytraced_shadow_is_said_to_be_sharp() {
-    let (out, _, stderr) = run("rays/shadowblur", "rays/shadowblur");
-    let said = "shadowdistant.sl:10: warning: shadow(\"raytrace\") does not heed \"blur\" yet";
-    assert_eq!(stderr.matches(said).count(), 1, "{stderr}");
+fn a_blurred_raytraced_shadow_has_a_penumbra_as_wide_as_its_cone() {
+    let out = render("rays/shadowblur");
     let p = read_float_tiff(&out.join("shadowblur.tif"));
-    assert!(p.px.iter().all(|px| px[0] > 0.0 && px[3] == 1.0));
+    assert_eq!((p.w, p.h), (64, 48));
+    // The wall's x at a pixel's centre (z = 10, fov 40).
+    let wall_x = |x: usize| {
+        ((x as f32 + 0.5) / 32.0 - 1.0) * (64.0 / 48.0) * 20f32.to_radians().tan() * 10.0
+    };
+    let (edge, half_pixel) = (0.5f32.tan(), wall_x(1) - wall_x(0));
+    for (i, px) in p.px.iter().enumerate() {
+        let x = wall_x(i % p.w);
+        if x < -edge - half_pixel {
+            assert_eq!(px[0], 0.0, "pixel {i} in the shadow");
+        } else if x > edge + half_pixel {
+            assert!((px[0] - 1.0).abs() < 1e-5, "pixel {i} lit: {}", px[0]);
+        }
+    }
+    // Either side of the edge, at `x = ±half_pixel`, the cone's symmetry lets through
+    // what the other side loses: the two columns' means sum to 1, within the noise of 64
+    // rays a point over 48 rows (a pixel strays by up to 0.17).
+    let mean = |x: usize| p.px.chunks(p.w).map(|row| row[x][0]).sum::<f32>() / p.h as f32;
+    let sum = mean(31) + mean(32);
+    assert!((sum - 1.0).abs() < 0.05, "the edge's columns sum to {sum}");
+    // A pixel and a half either side (x = ±0.23, within the penumbra), partly lit.
+    let (dim, bright) = (mean(30), mean(33));
+    assert!(0.05 < dim && dim < 0.45, "left of the edge {dim}");
+    assert!(0.55 < bright && bright < 0.95, "right of the edge {bright}");
 }

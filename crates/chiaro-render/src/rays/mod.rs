@@ -16,7 +16,7 @@ mod trace;
 mod volumes;
 
 pub(crate) use camera::Eye;
-pub(crate) use trace::{optional, Tracer};
+pub(crate) use trace::Tracer;
 
 use std::sync::atomic::AtomicUsize;
 use std::sync::Arc;

@@ -154,7 +154,7 @@ pub(super) fn batches(hits: &[Met], most: usize) -> Vec<std::ops::Range<usize>> 
 
 /// The optional parameters of a call from argument `first` on (`args` and `strings` as
 /// the call has them): each name and its value.
-pub(crate) fn optional<'a>(
+pub(super) fn optional<'a>(
     args: &[(Layout, Src<'a>)],
     strings: &[Option<String>],
     first: usize,
