@@ -184,10 +184,10 @@ impl Tracer<'_> {
                         matte: a.matte,
                     };
                     if let Some(extra) = samples.add(ray.cell, fragment) {
-                        if !a.matte {
-                            for (c, x) in extra.iter_mut().enumerate().take(width) {
-                                *x = s.aov[c * n + k];
-                            }
+                        // A matte object's place holds no variables (an opaque one's may
+                        // hold what was nearest there before).
+                        for (c, x) in extra.iter_mut().enumerate().take(width) {
+                            *x = if a.matte { 0.0 } else { s.aov[c * n + k] };
                         }
                     }
                 }
