@@ -1208,6 +1208,26 @@ fn camera_rays_see_what_the_reyes_hider_sees() {
         assert!(check_hider(p, false) > 2500);
     }
     assert!(check_hider(&read_float_tiff(&out.join("clipped.tif")), true) > 2500);
+    // `P` where the samples keep it: none in the matte square's hole, the nearest surface's
+    // elsewhere (in front of the backdrop at z = 10).
+    let (_, _, comps, p) = read_floats(&out.join("traced_P.tif"));
+    assert_eq!(comps, 3);
+    for (i, point) in p.chunks(3).enumerate() {
+        let (x, y) = ((i % 64) as f32, (i / 64) as f32);
+        let seen = hider_sees(x + 0.5, y + 0.5, false);
+        let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
+        if corners
+            .iter()
+            .any(|(a, b)| hider_sees(x + a, y + b, false) != seen)
+        {
+            continue;
+        }
+        if seen[3] == 0.0 {
+            assert_eq!(point, [0.0; 3], "pixel {i} in the hole");
+        } else {
+            assert!(point[2] > 3.9 && point[2] < 10.01, "pixel {i}: {point:?}");
+        }
+    }
     let apart: f32 = traced
         .px
         .iter()
