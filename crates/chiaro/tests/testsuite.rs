@@ -1158,20 +1158,27 @@ fn hider_sees(x: f32, y: f32, clipped: bool) -> [f32; 4] {
     }
 }
 
+/// What `hider_sees` at pixel `i` of the 64 × 48 picture, where the pixel lies wholly
+/// inside one region (its corners and middle seeing the same).
+fn hider_inside(i: usize, clipped: bool) -> Option<[f32; 4]> {
+    let (x, y) = ((i % 64) as f32, (i / 64) as f32);
+    let seen = hider_sees(x + 0.5, y + 0.5, clipped);
+    let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
+    let whole = corners
+        .iter()
+        .all(|(a, b)| hider_sees(x + a, y + b, clipped) == seen);
+    whole.then_some(seen)
+}
+
 /// Checks the pixels of a `testsuite/rays/hider` picture wholly inside one region of
-/// `hider_sees` (its corners and middle seeing the same) against it; returns how many.
+/// `hider_sees` against it; returns how many.
 fn check_hider(p: &Picture, clipped: bool) -> usize {
     let mut checked = 0;
     for (i, px) in p.px.iter().enumerate() {
-        let (x, y) = ((i % p.w) as f32, (i / p.w) as f32);
-        let want = hider_sees(x + 0.5, y + 0.5, clipped);
-        let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
-        if corners
-            .iter()
-            .any(|(a, b)| hider_sees(x + a, y + b, clipped) != want)
-        {
+        let (x, y) = (i % p.w, i / p.w);
+        let Some(want) = hider_inside(i, clipped) else {
             continue;
-        }
+        };
         for k in 0..4 {
             assert!(
                 (px[k] - want[k]).abs() <= 1e-5,
@@ -1213,15 +1220,9 @@ fn camera_rays_see_what_the_reyes_hider_sees() {
     let (_, _, comps, p) = read_floats(&out.join("traced_P.tif"));
     assert_eq!(comps, 3);
     for (i, point) in p.chunks(3).enumerate() {
-        let (x, y) = ((i % 64) as f32, (i / 64) as f32);
-        let seen = hider_sees(x + 0.5, y + 0.5, false);
-        let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
-        if corners
-            .iter()
-            .any(|(a, b)| hider_sees(x + a, y + b, false) != seen)
-        {
+        let Some(seen) = hider_inside(i, false) else {
             continue;
-        }
+        };
         if seen[3] == 0.0 {
             assert_eq!(point, [0.0; 3], "pixel {i} in the hole");
         } else {
