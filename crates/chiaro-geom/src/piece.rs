@@ -224,19 +224,20 @@ impl Piece {
         d
     }
 
-    /// Pieces diced 2 × 2 each into one grid, a block of two rows a piece, with each
-    /// block's parameter steps: a batch of tiny faces, or of ray hits, diced one by one
-    /// spent more in the allocator than in the dicing. The blocks take the first piece's
-    /// variables (a primitive's pieces share theirs).
-    pub fn dice_blocks(pieces: &[Piece]) -> (Diced, Vec<(f32, f32)>) {
+    /// Pieces diced `side × side` each (2, or 1: the first corner alone) into one grid, a
+    /// block of `side` rows a piece, with each block's parameter steps (a whole piece's
+    /// width along a side of one point): a batch of tiny faces, or of ray hits, diced one by
+    /// one spent more in the allocator than in the dicing. The blocks take the first
+    /// piece's variables (a primitive's pieces share theirs).
+    pub fn dice_blocks(pieces: &[Piece], side: usize) -> (Diced, Vec<(f32, f32)>) {
         let none = Vec::new();
         let vars = pieces.first().map_or(&none, |p| &*p.vars);
-        let mut d = Diced::zeros(2, 2 * pieces.len(), vars);
-        let mut columns = Vec::with_capacity(2);
+        let mut d = Diced::zeros(side, side * pieces.len(), vars);
+        let mut columns = Vec::with_capacity(side);
         let steps: Vec<(f32, f32)> = pieces
             .iter()
             .enumerate()
-            .map(|(b, piece)| piece.dice_into(2, 2, &mut d, 4 * b, &mut columns))
+            .map(|(b, piece)| piece.dice_into(side, side, &mut d, side * side * b, &mut columns))
             .collect();
         (d.du, d.dv) = steps.first().copied().unwrap_or((0.0, 0.0));
         (d, steps)
@@ -256,11 +257,13 @@ impl Piece {
     ) -> (f32, f32) {
         let n = d.u.len();
         let count = nu * nv;
-        let u_at = |i: usize| self.at(i as f32 / (nu - 1) as f32, 0.0).0;
+        // Along a side of one point, that point is the piece's first corner.
+        let (gaps_u, gaps_v) = ((nu - 1).max(1) as f32, (nv - 1).max(1) as f32);
+        let u_at = |i: usize| self.at(i as f32 / gaps_u, 0.0).0;
         columns.clear();
         columns.extend((0..nu).map(|i| self.surface.along_u(u_at(i))));
         for j in 0..nv {
-            let v = self.at(0.0, j as f32 / (nv - 1) as f32).1;
+            let v = self.at(0.0, j as f32 / gaps_v).1;
             let row = self.surface.along_v(v);
             for (i, column) in columns.iter().enumerate() {
                 let u = u_at(i);
@@ -301,8 +304,8 @@ impl Piece {
             }
         }
         let steps = (
-            (self.u[1] - self.u[0]) / (nu - 1) as f32,
-            (self.v[1] - self.v[0]) / (nv - 1) as f32,
+            (self.u[1] - self.u[0]) / gaps_u,
+            (self.v[1] - self.v[0]) / gaps_v,
         );
         self.to_window(d, base..base + count, steps)
     }
@@ -398,6 +401,26 @@ mod tests {
         let n = 9;
         for k in 0..n {
             assert!((planes[k] - d.u[k]).abs() < 1e-6 && (planes[n + k] - d.v[k]).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn blocks_of_one_point_hold_each_pieces_first_corner() {
+        let halves = sphere().split(true);
+        let (two, steps_two) = Piece::dice_blocks(&halves, 2);
+        let (one, steps_one) = Piece::dice_blocks(&halves, 1);
+        let (n2, n1) = (two.u.len(), one.u.len());
+        assert_eq!((n2, n1), (8, 2));
+        for (b, piece) in halves.iter().enumerate() {
+            for c in 0..3 {
+                assert_eq!(one.p[c * n1 + b], two.p[c * n2 + 4 * b]);
+                assert_eq!(one.ng[c * n1 + b], two.ng[c * n2 + 4 * b]);
+                assert_eq!(one.vars[0].3[c * n1 + b], two.vars[0].3[c * n2 + 4 * b]);
+            }
+            assert_eq!((one.u[b], one.v[b]), (two.u[4 * b], two.v[4 * b]));
+            let width = (piece.u[1] - piece.u[0], piece.v[1] - piece.v[0]);
+            assert_eq!(steps_one[b], width);
+            assert_eq!(steps_two[b], width);
         }
     }
 

@@ -326,17 +326,17 @@ struct Layout<'a> {
     snaps: &'a [Snap],
 }
 
-/// Pieces diced 2 × 2 each as one grid of blocks (`Piece::dice_blocks`), laid out.
-fn blocks(pieces: &[Piece]) -> (Diced, Layout<'static>) {
-    let (diced, steps) = Piece::dice_blocks(pieces);
+/// Pieces diced `side × side` each as one grid of blocks (`Piece::dice_blocks`), laid out.
+fn blocks(pieces: &[Piece], side: usize) -> (Diced, Layout<'static>) {
+    let (diced, steps) = Piece::dice_blocks(pieces, side);
     let each = |step: fn(&(f32, f32)) -> f32| {
         steps
             .iter()
-            .flat_map(|s| std::iter::repeat_n(step(s), 4))
+            .flat_map(|s| std::iter::repeat_n(step(s), side * side))
             .collect()
     };
     let layout = Layout {
-        rows: 2,
+        rows: side,
         du: each(|s| s.0),
         dv: each(|s| s.1),
         snaps: &[],
@@ -385,7 +385,7 @@ impl Hider<'_> {
                 };
                 (grid, layout)
             }
-            Dice::Batch(pieces) => blocks(pieces),
+            Dice::Batch(pieces) => blocks(pieces, 2),
         };
         let shaded = self.shade::<WIDE>(prim, (&grid, layout), hides, frame, report);
         grid.recycle();
@@ -447,19 +447,19 @@ impl Hider<'_> {
         (s.p, s.ng)
     }
 
-    /// Shades pieces of one micropolygon each, diced 2 × 2 (`blocks`), as one grid seen
-    /// from ray origins (3 planes, 4 points a block): ray hits with their neighbours,
-    /// keeping `channels`; with `None`, only displaced.
+    /// Shades pieces of one micropolygon each, diced `side × side` (`blocks`), as one grid
+    /// seen from ray origins (3 planes, `side²` points a block): ray hits with their
+    /// neighbours, or alone, keeping `channels`; with `None`, only displaced.
     pub(crate) fn shade_blocks(
         &self,
         prim: &Primitive<'_>,
-        pieces: &[Piece],
+        (pieces, side): (&[Piece], usize),
         origins: &[f32],
         channels: Option<&[Channel]>,
         frame: &mut dyn RendererServices,
         report: &mut Report,
     ) -> Surfaced {
-        let (d, layout) = blocks(pieces);
+        let (d, layout) = blocks(pieces, side);
         let stage = match channels {
             Some(c) => Stage::Shaded(Eye::Rays(origins), c),
             None => Stage::Displaced,

@@ -49,6 +49,9 @@ pub struct Shader {
     standard: [Option<u32>; STANDARD_GLOBALS],
     /// Whether the code calls `lightsource()`, which reads the lights' parameters.
     pub(crate) reads_light_params: bool,
+    /// Whether the code calls a built-in that reads other points of the grid
+    /// (`builtins::NEIGHBOURLY`).
+    reads_neighbours: bool,
     /// Register files of finished runs, reused by the next (a grid's worth of buffers
     /// allocated once, not once per grid).
     pub(crate) pool: Mutex<Vec<RunBuffers>>,
@@ -372,8 +375,13 @@ impl Shader {
         }
         let param_keys = program.params.iter().map(|p| name_key(&p.name)).collect();
         let reads_light_params = program.imports.iter().any(|i| i.name == "lightsource");
+        let reads_neighbours = program
+            .imports
+            .iter()
+            .any(|i| builtins::NEIGHBOURLY.contains(&i.name.as_str()));
         let mut shader = Shader {
             reads_light_params,
+            reads_neighbours,
             global_keys,
             param_keys,
             standard,
@@ -415,6 +423,13 @@ impl Shader {
 
     pub fn program(&self) -> &Program {
         &self.program
+    }
+
+    /// Whether a point's results can depend on the other points of its grid (through
+    /// derivatives, or a filtered lookup): where not, a grid of one point gives each point
+    /// the answer it has on any grid.
+    pub fn reads_neighbours(&self) -> bool {
+        self.reads_neighbours
     }
 
     /// How a light shader emits; surface and other shaders read as `Ambient`.

@@ -849,6 +849,20 @@ fn rays_meet_the_displaced_surface_or_the_modelled_one_as_the_attribute_says() {
     }
 }
 
+/// Where a ray's hit is shaded with its neighbours (`testsuite/rays/derivatives`: its
+/// shader takes `Du`, `Dv` and `calculatenormal`), derivatives are what they are on the
+/// camera's grids: every reflected pixel is (1, 1, 0), by REYES and by camera rays. The
+/// hits of shaders that need no neighbours are shaded alone (`rays/reflection`).
+#[test]
+fn derivatives_at_ray_hits_are_taken_across_the_hits_neighbours() {
+    let out = render("rays/derivatives");
+    for picture in ["derivatives.tif", "derivatives_raytraced.tif"] {
+        let p = read_float_tiff(&out.join(picture));
+        assert_eq!((p.w, p.h), (64, 48));
+        check(&p.px, p.w, 1e-3, |_, _| [1.0, 1.0, 0.0, 1.0]);
+    }
+}
+
 /// `Interior` and `Exterior` along traced rays (`testsuite/rays/volumes`): a ray meeting
 /// the plane's front has crossed its outside, dimmed by the Exterior's `exp(-0.1 L)`, one
 /// meeting its back its inside, by the Interior's `exp(-0.3 L)`, `L` the distance from the

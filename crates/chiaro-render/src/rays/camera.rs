@@ -120,15 +120,15 @@ impl Tracer<'_> {
             if pending.is_empty() {
                 break;
             }
-            let hits;
-            (pending, hits) = self.camera_layer(pending, samples, channels, frame);
-            shaded += 4 * hits;
+            let points;
+            (pending, points) = self.camera_layer(pending, samples, channels, frame);
+            shaded += points;
         }
         shaded
     }
 
     /// Casts the rays, puts what they meet in the samples, and gives back the rays that go
-    /// on past it and how many met something.
+    /// on past it and how many points shading their hits took.
     fn camera_layer(
         &self,
         pending: Vec<Pending>,
@@ -157,14 +157,17 @@ impl Tracer<'_> {
         let (hits, distances): (Vec<Met>, Vec<f32>) = met.into_iter().unzip();
         let width = crate::aov::width(channels);
         let mut onward = Vec::new();
+        let mut shaded = 0;
         for range in batches(&hits, BATCH) {
             let prim = hits[range.start].prim;
             let (batch, ts) = (&hits[range.clone()], &distances[range]);
             let s = self.shade_at(batch, Some(channels), frame, 0);
-            let n = 4 * batch.len();
+            let per = self.scene.points_per_hit(prim);
+            let n = per * batch.len();
             let a = self.prims[prim].attributes;
+            shaded += n;
             for (b, (m, t)) in batch.iter().zip(ts).enumerate() {
-                let k = 4 * b + m.corner;
+                let k = per * b + m.corner;
                 let plane = |v: &[f32]| [v[k], v[n + k], v[2 * n + k]];
                 let (p, ng) = (plane(&s.p), plane(&s.ng));
                 let ray = &pending[m.lane];
@@ -215,7 +218,7 @@ impl Tracer<'_> {
             s.recycle();
         }
         onward.sort_by_key(|p| p.cell);
-        (onward, hits.len())
+        (onward, shaded)
     }
 }
 

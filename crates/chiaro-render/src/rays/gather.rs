@@ -281,7 +281,8 @@ impl Tracer<'_> {
             if shaded {
                 self.through_volumes(batch, &mut s, frame);
             }
-            let points = 4 * batch.len();
+            let per = self.scene.points_per_hit(batch[0].prim);
+            let points = per * batch.len();
             for (o, out) in outputs.iter().zip(values.iter_mut()) {
                 let (Some((source, comps)), Some(out)) = (o, out) else {
                     continue;
@@ -299,7 +300,7 @@ impl Tracer<'_> {
                 };
                 for (b, m) in batch.iter().enumerate() {
                     let (r, lane) = (m.lane / n, m.lane % n);
-                    let i = 4 * b + m.corner;
+                    let i = per * b + m.corner;
                     for k in 0..*comps {
                         out.values[(r * comps + k) * n + lane] =
                             from.get(start + k * points + i).copied().unwrap_or(0.0);

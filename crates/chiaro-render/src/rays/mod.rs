@@ -169,6 +169,8 @@ pub(crate) struct RayScene {
     /// Whether some primitive shadows rays let through part of the light
     /// (`"transmission" "Os"` and an `Opacity` under 1): their walk then goes on past it.
     pub filtered: bool,
+    /// By primitive, whether its hits are shaded a point each (`alone`).
+    alone: Vec<bool>,
 }
 
 /// Rays cast in a frame, counted once a call (not once a ray) by the calls that cast them.
@@ -224,6 +226,20 @@ pub(crate) fn casts_rays(prim: &Primitive<'_>) -> bool {
     CASTING
         .iter()
         .any(|f| called(std::slice::from_ref(prim), f))
+}
+
+/// Whether a primitive's ray hits can be shaded a point each rather than with their
+/// neighbours in `u` and `v` (a quarter of the shading): where no shader run on its grids
+/// reads other points of the grid (`Shader::reads_neighbours`) and no displacement moves
+/// its points (whose normals are then the differences of the moved points).
+fn alone(prim: &Primitive<'_>) -> bool {
+    let reads = |i: &chiaro_vm::Instance| i.shader.reads_neighbours();
+    let moved = prim.displacement.is_some() && prim.attributes.displaces();
+    !(moved
+        || reads(prim.surface)
+        || prim.displacement.is_some_and(reads)
+        || prim.lights.iter().any(|l| reads(&l.instance))
+        || prim.attributes.atmosphere.as_ref().is_some_and(reads))
 }
 
 /// The rays that meet a primitive; the camera's too when it casts them (`Hider
@@ -553,6 +569,7 @@ impl RayScene {
                 counts: RayCounts::default(),
                 objects: list,
                 filtered,
+                alone: prims.iter().map(alone).collect(),
             },
             report,
             printed,

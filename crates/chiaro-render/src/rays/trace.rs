@@ -3,6 +3,8 @@
 //! micropolygon (the hit and its neighbours in `u` and `v`, a ray grid's micropolygon
 //! apart), all of a primitive's hits in one run of its shaders with its own lights, so
 //! `Du`, `Dv`, `calculatenormal` and `area` mean there what they mean on a camera's grid.
+//! Where none of the primitive's shaders reads neighbours, each hit is a grid of one point
+//! (`RayScene::side`): the same answer for a quarter of the shading.
 //! Hits shade further rays one level deeper, up to `Option "trace" "maxdepth"` and the
 //! calling surface's `Attribute "trace" "maxspeculardepth"`; beyond, and where a ray meets
 //! nothing, the colour is black, as in PRMan. What a hit brings back crosses the volume of
@@ -78,8 +80,24 @@ impl RayScene {
         self.object(hit).prim
     }
 
-    /// The piece of one micropolygon at the camera's rate with the hit at a corner, in
-    /// the hit primitive's parameters; which corner; the primitive.
+    /// How many points along each side of the grid a hit on `prim` is shaded on: 2 (the
+    /// hit and its neighbours), or 1 where its shaders need no neighbours (`alone`).
+    pub(super) fn side(&self, prim: usize) -> usize {
+        if self.alone[prim] {
+            1
+        } else {
+            2
+        }
+    }
+
+    /// How many points of the grid its batch is shaded on a hit on `prim` has.
+    pub(super) fn points_per_hit(&self, prim: usize) -> usize {
+        self.side(prim) * self.side(prim)
+    }
+
+    /// The piece of one micropolygon at the camera's rate with the hit at a corner (the
+    /// first for a hit shaded alone), in the hit primitive's parameters; which corner; the
+    /// primitive.
     pub(super) fn around(&self, hit: &Hit) -> (Piece, usize, usize) {
         let object = self.object(hit);
         let (grid, triangle) = object.grid(hit.primitive);
@@ -105,7 +123,11 @@ impl RayScene {
                 ([x - step, x], 1)
             }
         };
-        let ((u, cu), (v, cv)) = (span(u, grid.step.0), span(v, grid.step.1));
+        let ((u, cu), (v, cv)) = if self.alone[object.prim] {
+            (([u, u + grid.step.0], 0), ([v, v + grid.step.1], 0))
+        } else {
+            (span(u, grid.step.0), span(v, grid.step.1))
+        };
         let piece = Piece { u, v, ..p.clone() };
         (piece, 2 * cv + cu, object.prim)
     }
@@ -416,10 +438,11 @@ impl<'a> Tracer<'a> {
             let group = &hits[batch.clone()];
             let mut s = self.shade(group, Some(&[]), frame);
             self.through_volumes(group, &mut s, frame);
-            let points = 4 * group.len();
+            let per = self.scene.points_per_hit(group[0].prim);
+            let points = per * group.len();
             for (b, (m, &(i, t))) in group.iter().zip(&cast[batch]).enumerate() {
                 let o = &rays[i];
-                let k = 4 * b + m.corner;
+                let k = per * b + m.corner;
                 let mut through = [0.0f32; 3];
                 for c in 0..3 {
                     let (ci, oi) = (s.ci[c * points + k], s.oi[c * points + k]);
@@ -611,7 +634,8 @@ impl<'a> Tracer<'a> {
         }
     }
 
-    /// Shades the hits of one primitive (`group`), hit `b` at point `4 × b + corner`:
+    /// Shades the hits of one primitive (`group`), hit `b` at point `per × b + corner`
+    /// (`per` its points a hit, `RayScene::points_per_hit`):
     /// its shaders run keeping `channels`, or with `None` it is only displaced; their rays
     /// are one level deeper than these.
     pub(super) fn shade(
@@ -634,17 +658,18 @@ impl<'a> Tracer<'a> {
     ) -> Surfaced {
         let prim = group[0].prim;
         let pieces: Vec<Piece> = group.iter().map(|m| m.piece.clone()).collect();
-        let n = 4 * group.len();
+        let (side, per) = (self.scene.side(prim), self.scene.points_per_hit(prim));
+        let n = per * group.len();
         let mut origins = buffers::take(3 * n);
         for (b, m) in group.iter().enumerate() {
             for k in 0..3 {
-                origins[k * n + 4 * b..k * n + 4 * b + 4].fill(m.origin[k]);
+                origins[k * n + per * b..k * n + per * (b + 1)].fill(m.origin[k]);
             }
         }
         let leads: Vec<usize> = group
             .iter()
             .enumerate()
-            .flat_map(|(b, m)| std::iter::repeat_n(4 * b + m.corner, 4))
+            .flat_map(|(b, m)| std::iter::repeat_n(per * b + m.corner, per))
             .collect();
         let mut deeper = Tracer {
             from: prim,
@@ -654,7 +679,7 @@ impl<'a> Tracer<'a> {
         let mut report = Report::new();
         let s = self.hider.shade_blocks(
             &self.prims[prim],
-            &pieces,
+            (&pieces, side),
             &origins,
             channels,
             &mut deeper,

@@ -27,14 +27,14 @@ struct Brought {
 }
 
 impl Brought {
-    /// The hits of `group` from the grid they were shaded on (four points a hit).
-    fn of(s: &Surfaced, group: &[Met]) -> Brought {
-        let (n, points) = (group.len(), 4 * group.len());
+    /// The hits of `group` from the grid they were shaded on (`per` points a hit).
+    fn of(s: &Surfaced, group: &[Met], per: usize) -> Brought {
+        let (n, points) = (group.len(), per * group.len());
         let pick = |v: &[f32]| {
             let mut out = buffers::take(3 * n);
             for (b, m) in group.iter().enumerate() {
                 for k in 0..3 {
-                    out[k * n + b] = v[k * points + 4 * b + m.corner];
+                    out[k * n + b] = v[k * points + per * b + m.corner];
                 }
             }
             out
@@ -49,12 +49,12 @@ impl Brought {
     }
 
     /// Writes the hits' colours and opacities back where the grid has them.
-    fn into_grid(self, s: &mut Surfaced, group: &[Met]) {
-        let (n, points) = (group.len(), 4 * group.len());
+    fn into_grid(self, s: &mut Surfaced, group: &[Met], per: usize) {
+        let (n, points) = (group.len(), per * group.len());
         for (b, m) in group.iter().enumerate() {
             for k in 0..3 {
-                s.ci[k * points + 4 * b + m.corner] = self.ci[k * n + b];
-                s.oi[k * points + 4 * b + m.corner] = self.oi[k * n + b];
+                s.ci[k * points + per * b + m.corner] = self.ci[k * n + b];
+                s.oi[k * points + per * b + m.corner] = self.oi[k * n + b];
             }
         }
         [self.p, self.ng, self.ci, self.oi]
@@ -77,7 +77,8 @@ impl Tracer<'_> {
         if a.interior.is_none() && a.exterior.is_none() {
             return;
         }
-        let mut brought = Brought::of(s, group);
+        let per = self.scene.points_per_hit(first.prim);
+        let mut brought = Brought::of(s, group, per);
         let n = group.len();
         let at = |v: &[f32], k: usize| [v[k], v[n + k], v[2 * n + k]];
         for (volume, side) in [(&a.exterior, true), (&a.interior, false)] {
@@ -119,7 +120,7 @@ impl Tracer<'_> {
             }
             [p, i, e, ci, oi, c, o].into_iter().for_each(buffers::give);
         }
-        brought.into_grid(s, group);
+        brought.into_grid(s, group, per);
     }
 
     /// One volume shader of the primitive `at` (by its place) over segments given by `P`,

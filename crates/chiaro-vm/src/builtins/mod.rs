@@ -128,6 +128,31 @@ static TABLE: &[(&str, Impl)] = &[
     ("gather ray", gather::ray),
 ];
 
+/// The built-ins whose answer at a point reads other points of its grid: the derivatives
+/// (`deriv.rs`), and the renderer's lookups whose filter widths or sample spacing come from
+/// them. A shader that calls none of these answers each point alone, so a renderer may
+/// shade a ray hit as a grid of one point rather than the hit and its neighbours.
+pub(crate) const NEIGHBOURLY: &[&str] = &[
+    "Du",
+    "Dv",
+    "Deriv",
+    "area",
+    "calculatenormal",
+    "filterstep",
+    "texture",
+    "environment",
+    "shadow",
+    "bump",
+    "ptexture",
+    "texture3d",
+    "occlusion",
+    "indirectdiffuse",
+    "photonmap",
+    "caustic",
+    "bake",
+    "bake3d",
+];
+
 /// One parameter of a signature.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct Formal {
@@ -367,5 +392,13 @@ mod tests {
         let before = names.len();
         names.dedup();
         assert_eq!(before, names.len());
+    }
+
+    #[test]
+    fn every_neighbourly_name_is_a_built_in() {
+        for name in NEIGHBOURLY {
+            let known = TABLE.iter().any(|(n, _)| n == name) || renderer::by_name(name).is_some();
+            assert!(known, "{name}");
+        }
     }
 }
