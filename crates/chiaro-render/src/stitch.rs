@@ -85,33 +85,54 @@ pub fn snaps(grids: &[Diced<'_>], closed: [bool; 2]) -> Vec<Vec<Snap>> {
             lines.entry(line(at[0])).or_default().1.push(run(low));
             lines.entry(line(at[1])).or_default().0.push(run(high));
         }
-        for (ends, starts) in lines.values() {
-            for a in ends {
-                for b in starts {
-                    let (from, to) = (a.from.max(b.from), a.to.min(b.to));
-                    if to <= from || a.spacing == b.spacing {
-                        continue;
-                    }
-                    let (fine, coarse) = if a.spacing < b.spacing {
-                        (a, b)
-                    } else {
-                        (b, a)
-                    };
-                    let index = |t: f32| ((t - fine.from) / fine.spacing).round() as usize;
-                    let step = (coarse.spacing / fine.spacing).round() as usize;
-                    let offset = ((coarse.from - fine.from) / fine.spacing).round() as i64;
-                    out[fine.grid].push(Snap {
-                        side: fine.side,
-                        first: index(from),
-                        last: index(to),
-                        step,
-                        phase: offset.rem_euclid(step as i64) as usize,
-                    });
+        for (ends, starts) in lines.values_mut() {
+            // The sides on each side of a line do not overlap (pieces do not): in order
+            // along it, each meets only those the walk finds beside it. Trying every pair
+            // took a sphere around the camera, 37 000 grids, a twelfth of a second.
+            ends.sort_unstable_by(|a, b| a.from.total_cmp(&b.from));
+            starts.sort_unstable_by(|a, b| a.from.total_cmp(&b.from));
+            let (mut i, mut j) = (0, 0);
+            while let (Some(a), Some(b)) = (ends.get(i), starts.get(j)) {
+                if let Some((grid, snap)) = snap(a, b) {
+                    out[grid].push(snap);
+                }
+                if a.to <= b.to {
+                    i += 1;
+                } else {
+                    j += 1;
                 }
             }
         }
     }
+    for grid in &mut out {
+        grid.sort_unstable_by_key(|s| (s.side as u8, s.first, s.last));
+    }
     out
+}
+
+/// Where two sides meet on a line, the stretch the finer must snap to the coarser: the
+/// finer's grid and the stretch; `None` where they do not overlap or are alike.
+fn snap(a: &Run, b: &Run) -> Option<(usize, Snap)> {
+    let (from, to) = (a.from.max(b.from), a.to.min(b.to));
+    if to <= from || a.spacing == b.spacing {
+        return None;
+    }
+    let (fine, coarse) = if a.spacing < b.spacing {
+        (a, b)
+    } else {
+        (b, a)
+    };
+    let index = |t: f32| ((t - fine.from) / fine.spacing).round() as usize;
+    let step = (coarse.spacing / fine.spacing).round() as usize;
+    let offset = ((coarse.from - fine.from) / fine.spacing).round() as i64;
+    let snap = Snap {
+        side: fine.side,
+        first: index(from),
+        last: index(to),
+        step,
+        phase: offset.rem_euclid(step as i64) as usize,
+    };
+    Some((fine.grid, snap))
 }
 
 /// Moves the points of each stretch between its kept points onto the straight line

@@ -178,49 +178,6 @@ impl Renderer {
                 count += run.len();
             }
         }
-        let planned: Vec<(Vec<Job>, Culled)> = work
-            .par_iter()
-            .map(|runs| {
-                let margin = (options.filter.xwidth * 0.5, options.filter.ywidth * 0.5);
-                let mut planner =
-                    Planner::new(&camera, options.grid_size, margin, options.eye_splits);
-                for (i, run) in runs {
-                    // The ray-tracing hider plans nothing: its camera rays find what they see.
-                    if !prims[*i].attributes.rays.camera || options.raytraced {
-                        continue;
-                    }
-                    for piece in run.iter() {
-                        planner.plan(*i, &prims[*i], piece.clone());
-                    }
-                }
-                planner.finish()
-            })
-            .collect();
-        let mut runs = Vec::with_capacity(planned.len());
-        let mut culled = Culled::new();
-        for (more, dropped) in planned {
-            runs.push(more);
-            add_culled(&mut culled, dropped);
-        }
-        let jobs = Jobs::new(runs);
-        for (prim, pieces) in culled {
-            let q = &queued[prim];
-            let (pieces, are) = match pieces {
-                1 => ("1 piece".to_owned(), "is"),
-                n => (format!("{n} pieces"), "are"),
-            };
-            ctx.diag.emit(
-                Diagnostic::warning(
-                    "REN0050",
-                    format!(
-                        "{} crosses the eye plane where it can be seen: {pieces} of it still crossing after {} splits {are} not drawn (`Option \"limits\" \"eyesplits\"`)",
-                        q.what, options.eye_splits
-                    ),
-                )
-                .at(q.span, ""),
-            );
-        }
-        drop(work);
         let state = &self.state;
         let services = || FrameServices {
             options,
@@ -264,14 +221,66 @@ impl Renderer {
         let shadows = crate::rays::called(&prims, "transmission")
             || crate::rays::called(&prims, "visibility")
             || traced_shadows(&prims);
-        let rays = (options.raytraced || traces || mirrors || shadows).then(|| {
-            let (scene, report, printed) = RayScene::build(
-                &prims,
-                &pieces,
-                &hider,
-                (options.grid_size, options.raytraced),
-                &services,
+        let plan = || -> Vec<(Vec<Job>, Culled)> {
+            work.par_iter()
+                .map(|runs| {
+                    let margin = (options.filter.xwidth * 0.5, options.filter.ywidth * 0.5);
+                    let mut planner =
+                        Planner::new(&camera, options.grid_size, margin, options.eye_splits);
+                    for (i, run) in runs {
+                        // The ray-tracing hider plans nothing: its camera rays find what
+                        // they see.
+                        if !prims[*i].attributes.rays.camera || options.raytraced {
+                            continue;
+                        }
+                        for piece in run.iter() {
+                            planner.plan(*i, &prims[*i], piece.clone());
+                        }
+                    }
+                    planner.finish()
+                })
+                .collect()
+        };
+        // The tree for rays is built while the camera's pieces are planned: the two share
+        // nothing, and each alone keeps both cores busy only part of the time.
+        let build = || {
+            (options.raytraced || traces || mirrors || shadows).then(|| {
+                RayScene::build(
+                    &prims,
+                    &pieces,
+                    &hider,
+                    (options.grid_size, options.raytraced),
+                    &services,
+                )
+            })
+        };
+        let (planned, built) = rayon::join(plan, build);
+        drop(work);
+        let mut runs = Vec::with_capacity(planned.len());
+        let mut culled = Culled::new();
+        for (more, dropped) in planned {
+            runs.push(more);
+            add_culled(&mut culled, dropped);
+        }
+        let jobs = Jobs::new(runs);
+        for (prim, pieces) in culled {
+            let q = &queued[prim];
+            let (pieces, are) = match pieces {
+                1 => ("1 piece".to_owned(), "is"),
+                n => (format!("{n} pieces"), "are"),
+            };
+            ctx.diag.emit(
+                Diagnostic::warning(
+                    "REN0050",
+                    format!(
+                        "{} crosses the eye plane where it can be seen: {pieces} of it still crossing after {} splits {are} not drawn (`Option \"limits\" \"eyesplits\"`)",
+                        q.what, options.eye_splits
+                    ),
+                )
+                .at(q.span, ""),
             );
+        }
+        let rays = built.map(|(scene, report, printed)| {
             self.report.merge(report);
             flush(&printed);
             if traces && scene.meets_nothing(&prims, crate::rays::TRACE) {
