@@ -136,6 +136,8 @@ pub(crate) fn parts(
     let displaced = prim.displacement.is_some() && prim.attributes.displaces();
     let counts = if displaced {
         (coarse(cu, 1), coarse(cv, 1))
+    } else if affine(whole) {
+        (fineness.least, fineness.least)
     } else {
         let start = (coarse(cu, fineness.coarser), coarse(cv, fineness.coarser));
         flat_enough(whole, m, pixels, start, (coarse(cu, 1), coarse(cv, 1)))
@@ -156,6 +158,21 @@ pub(crate) fn parts(
         })
         .collect();
     (parts, step)
+}
+
+/// Whether a piece is a parallelogram (a bilinear patch whose corners pair off): its
+/// points are an affine map of its parameters, so two triangles are all of it and a hit's
+/// parameters on them are exact. A floor under the camera took 32 000 where it needs two.
+fn affine(piece: &Piece) -> bool {
+    let chiaro_geom::Surface::Bilinear {
+        corners: [a, b, c, d],
+    } = *piece.surface
+    else {
+        return false;
+    };
+    let twist = (a - b) + (d - c);
+    let size = (b - a).length() + (c - a).length();
+    twist.length() <= 1e-6 * size
 }
 
 /// The frame's geometry as rays see it: an instance of each primitive's tree.

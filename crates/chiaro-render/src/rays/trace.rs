@@ -269,7 +269,8 @@ impl Blur<'_> {
         let angle = self.cone.map_or(0.0, |c| {
             c.get::<1>(lane)[0].clamp(0.0, std::f32::consts::PI)
         });
-        let cone = frame_around(d).filter(|_| angle > 0.0).map(|axes| Cone {
+        let axes = if angle > 0.0 { frame_around(d) } else { None };
+        let cone = axes.map(|axes| Cone {
             axes,
             cos_max: angle.cos(),
             by: hammersley::rotation(org, salt),
