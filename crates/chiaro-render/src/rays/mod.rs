@@ -703,6 +703,39 @@ mod tests {
     }
 
     #[test]
+    fn only_a_parallelogram_is_affine() {
+        let square = unit_square();
+        assert!(affine(&square));
+        let half = square.split(true)[1].clone();
+        assert!(affine(&half), "a part of a parallelogram is one");
+        let slanted = Piece::whole(
+            chiaro_geom::Surface::Bilinear {
+                corners: [
+                    Point3::new(0.0, 0.0, 0.0),
+                    Point3::new(2.0, 0.0, 0.0),
+                    Point3::new(1.0, 1.0, 5.0),
+                    Point3::new(3.0, 1.0, 5.0),
+                ],
+            },
+            Vec::new(),
+        );
+        assert!(affine(&slanted));
+        let trapezoid = Piece::whole(
+            chiaro_geom::Surface::Bilinear {
+                corners: [
+                    Point3::new(0.0, 0.0, 0.0),
+                    Point3::new(2.0, 0.0, 0.0),
+                    Point3::new(0.5, 1.0, 0.0),
+                    Point3::new(1.5, 1.0, 0.0),
+                ],
+            },
+            Vec::new(),
+        );
+        assert!(!affine(&trapezoid), "flat, but its parameters bend");
+        assert!(!affine(&unit_disk()));
+    }
+
+    #[test]
     fn a_grid_has_two_triangles_a_micropolygon_sharing_its_points() {
         let t = triangles(2, 1);
         assert_eq!(t, vec![[0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4]]);
