@@ -10,6 +10,6 @@ mod sweep;
 mod triangulate;
 
 pub use bicubic::{mesh_patches, Basis, BasisMatrix, Bicubic, MeshAxis, MeshPatch};
-pub use piece::{Diced, Interp, Kind, Piece, PrimVar};
+pub use piece::{Diced, Interp, Kind, Piece, PrimVar, Region};
 pub use surface::{Factors, Sample, Surface};
 pub use triangulate::{is_convex, triangulate};

@@ -66,6 +66,28 @@ pub struct Piece {
     pub window: [f32; 4],
 }
 
+/// A rectangle `[u0, u1] × [v0, v1]` of a piece's surface's parameters, with the piece's
+/// surface, variables and window borrowed: a ray hit's micropolygon, made for every hit
+/// of a frame, where a `Piece` of its own took two shared counts up and down each time
+/// (on lines the threads handed back and forth).
+#[derive(Clone, Copy, Debug)]
+pub struct Region<'a> {
+    pub of: &'a Piece,
+    pub u: [f32; 2],
+    pub v: [f32; 2],
+}
+
+impl Piece {
+    /// The piece's own rectangle, as a region of itself.
+    pub fn region(&self) -> Region<'_> {
+        Region {
+            of: self,
+            u: self.u,
+            v: self.v,
+        }
+    }
+}
+
 /// A diced grid in the surface's own (object) space.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diced {
@@ -161,13 +183,6 @@ impl Piece {
         ]
     }
 
-    fn at(&self, s: f32, t: f32) -> (f32, f32) {
-        (
-            self.u[0] + s * (self.u[1] - self.u[0]),
-            self.v[0] + t * (self.v[1] - self.v[0]),
-        )
-    }
-
     /// A box around the piece in object space. A swept quadric's comes from its
     /// definition (`sweep`); a bilinear patch (a polygon's face) is a blend of its corners
     /// with weights that sum to one, so their box is its bound; a bicubic patch's is the
@@ -185,7 +200,7 @@ impl Piece {
             return [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
                 .iter()
                 .fold(Bounds3::EMPTY, |b, (s, t)| {
-                    let (u, v) = self.at(*s, *t);
+                    let (u, v) = self.region().at(*s, *t);
                     b.union_point(self.surface.eval(u, v).p)
                 });
         }
@@ -196,7 +211,9 @@ impl Piece {
         for j in 0..n {
             let mut row = Vec::with_capacity(n);
             for i in 0..n {
-                let (u, v) = self.at(i as f32 / (n - 1) as f32, j as f32 / (n - 1) as f32);
+                let (u, v) = self
+                    .region()
+                    .at(i as f32 / (n - 1) as f32, j as f32 / (n - 1) as f32);
                 let p = self.surface.eval(u, v).p;
                 if let Some(left) = row.last() {
                     step = step.max((p - *left).length());
@@ -220,27 +237,36 @@ impl Piece {
     pub fn dice(&self, nu: usize, nv: usize) -> Diced {
         let (nu, nv) = (nu.max(2), nv.max(2));
         let mut d = Diced::zeros(nu, nv, &self.vars);
-        (d.du, d.dv) = self.dice_into(nu, nv, &mut d, 0, &mut Vec::new());
+        (d.du, d.dv) = self.region().dice_into(nu, nv, &mut d, 0, &mut Vec::new());
         d
     }
 
-    /// Pieces diced `side × side` each (2, or 1: the first corner alone) into one grid, a
-    /// block of `side` rows a piece, with each block's parameter steps (a whole piece's
+    /// Regions diced `side × side` each (2, or 1: the first corner alone) into one grid, a
+    /// block of `side` rows a region, with each block's parameter steps (a whole region's
     /// width along a side of one point): a batch of tiny faces, or of ray hits, diced one by
     /// one spent more in the allocator than in the dicing. The blocks take the first
-    /// piece's variables (a primitive's pieces share theirs).
-    pub fn dice_blocks(pieces: &[Piece], side: usize) -> (Diced, Vec<(f32, f32)>) {
+    /// region's variables (a primitive's pieces share theirs).
+    pub fn dice_blocks(regions: &[Region<'_>], side: usize) -> (Diced, Vec<(f32, f32)>) {
         let none = Vec::new();
-        let vars = pieces.first().map_or(&none, |p| &*p.vars);
-        let mut d = Diced::zeros(side, side * pieces.len(), vars);
+        let vars = regions.first().map_or(&none, |r| &*r.of.vars);
+        let mut d = Diced::zeros(side, side * regions.len(), vars);
         let mut columns = Vec::with_capacity(side);
-        let steps: Vec<(f32, f32)> = pieces
+        let steps: Vec<(f32, f32)> = regions
             .iter()
             .enumerate()
-            .map(|(b, piece)| piece.dice_into(side, side, &mut d, side * side * b, &mut columns))
+            .map(|(b, r)| r.dice_into(side, side, &mut d, side * side * b, &mut columns))
             .collect();
         (d.du, d.dv) = steps.first().copied().unwrap_or((0.0, 0.0));
         (d, steps)
+    }
+}
+
+impl Region<'_> {
+    fn at(&self, s: f32, t: f32) -> (f32, f32) {
+        (
+            self.u[0] + s * (self.u[1] - self.u[0]),
+            self.v[0] + t * (self.v[1] - self.v[0]),
+        )
     }
 
     /// Dices `nu × nv` points into `d`'s points `base..base + nu·nv` (its planes as long as
@@ -261,20 +287,20 @@ impl Piece {
         let (gaps_u, gaps_v) = ((nu - 1).max(1) as f32, (nv - 1).max(1) as f32);
         let u_at = |i: usize| self.at(i as f32 / gaps_u, 0.0).0;
         columns.clear();
-        columns.extend((0..nu).map(|i| self.surface.along_u(u_at(i))));
+        columns.extend((0..nu).map(|i| self.of.surface.along_u(u_at(i))));
         for j in 0..nv {
             let v = self.at(0.0, j as f32 / gaps_v).1;
-            let row = self.surface.along_v(v);
+            let row = self.of.surface.along_v(v);
             for (i, column) in columns.iter().enumerate() {
                 let u = u_at(i);
                 let k = base + j * nu + i;
-                let e = self.surface.combine(column, &row);
+                let e = self.of.surface.combine(column, &row);
                 let mut ng = e.dpdu.cross(e.dpdv);
                 let scale = e.dpdu.length() + e.dpdv.length();
                 if ng.length() <= 1e-6 * scale * scale {
                     // A pole, where one derivative vanishes: the normal of a point beside it.
                     let nudge = if v > 0.5 { v - 1e-4 } else { v + 1e-4 };
-                    let f = self.surface.eval(u, nudge);
+                    let f = self.of.surface.eval(u, nudge);
                     ng = f.dpdu.cross(f.dpdv);
                 }
                 let put = |planes: &mut Vec<f32>, x: [f32; 3]| {
@@ -290,7 +316,7 @@ impl Piece {
                 d.v[k] = v;
             }
         }
-        for (var, (_, _, c, planes)) in self.vars.iter().zip(&mut d.vars) {
+        for (var, (_, _, c, planes)) in self.of.vars.iter().zip(&mut d.vars) {
             let c = (*c).min(var.comps);
             for k in base..base + count {
                 let (w, len) = var.interp.weights(d.u[k], d.v[k]);
@@ -313,12 +339,12 @@ impl Piece {
     /// Takes a diced grid's points `range` (parameters, derivatives) and their steps from
     /// the surface's square to the primitive's.
     fn to_window(
-        &self,
+        self,
         d: &mut Diced,
         range: std::ops::Range<usize>,
         (du, dv): (f32, f32),
     ) -> (f32, f32) {
-        let [u0, u1, v0, v1] = self.window;
+        let [u0, u1, v0, v1] = self.of.window;
         let (su, sv) = (u1 - u0, v1 - v0);
         if (su, sv) == (1.0, 1.0) && (u0, v0) == (0.0, 0.0) || su == 0.0 || sv == 0.0 {
             return (du, dv);
@@ -407,8 +433,9 @@ mod tests {
     #[test]
     fn blocks_of_one_point_hold_each_pieces_first_corner() {
         let halves = sphere().split(true);
-        let (two, steps_two) = Piece::dice_blocks(&halves, 2);
-        let (one, steps_one) = Piece::dice_blocks(&halves, 1);
+        let regions: Vec<Region<'_>> = halves.iter().map(Piece::region).collect();
+        let (two, steps_two) = Piece::dice_blocks(&regions, 2);
+        let (one, steps_one) = Piece::dice_blocks(&regions, 1);
         let (n2, n1) = (two.u.len(), one.u.len());
         assert_eq!((n2, n1), (8, 2));
         for (b, piece) in halves.iter().enumerate() {

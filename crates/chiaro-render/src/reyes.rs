@@ -4,7 +4,7 @@
 //! buckets to sample.
 
 use chiaro_bytecode::Base;
-use chiaro_geom::{Diced, Kind, Piece};
+use chiaro_geom::{Diced, Kind, Piece, Region};
 use chiaro_math::{buffers, Matrix4, Point3, Vector3};
 use chiaro_vm::{Grid, Input, Instance, LightQuery, LightSample, RendererServices, Report, Run};
 
@@ -326,9 +326,10 @@ struct Layout<'a> {
     snaps: &'a [Snap],
 }
 
-/// Pieces diced `side × side` each as one grid of blocks (`Piece::dice_blocks`), laid out.
-fn blocks(pieces: &[Piece], side: usize) -> (Diced, Layout<'static>) {
-    let (diced, steps) = Piece::dice_blocks(pieces, side);
+/// Regions diced `side × side` each as one grid of blocks (`Piece::dice_blocks`), laid
+/// out.
+fn blocks(regions: &[Region<'_>], side: usize) -> (Diced, Layout<'static>) {
+    let (diced, steps) = Piece::dice_blocks(regions, side);
     let each = |step: fn(&(f32, f32)) -> f32| {
         steps
             .iter()
@@ -385,7 +386,10 @@ impl Hider<'_> {
                 };
                 (grid, layout)
             }
-            Dice::Batch(pieces) => blocks(pieces, 2),
+            Dice::Batch(pieces) => {
+                let regions: Vec<Region<'_>> = pieces.iter().map(Piece::region).collect();
+                blocks(&regions, 2)
+            }
         };
         let shaded = self.shade::<WIDE>(prim, (&grid, layout), hides, frame, report);
         grid.recycle();
@@ -453,13 +457,13 @@ impl Hider<'_> {
     pub(crate) fn shade_blocks(
         &self,
         prim: &Primitive<'_>,
-        (pieces, side): (&[Piece], usize),
+        (regions, side): (&[Region<'_>], usize),
         origins: &[f32],
         channels: Option<&[Channel]>,
         frame: &mut dyn RendererServices,
         report: &mut Report,
     ) -> Surfaced {
-        let (d, layout) = blocks(pieces, side);
+        let (d, layout) = blocks(regions, side);
         let stage = match channels {
             Some(c) => Stage::Shaded(Eye::Rays(origins), c),
             None => Stage::Displaced,

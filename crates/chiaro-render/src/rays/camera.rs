@@ -136,14 +136,14 @@ impl Tracer<'_> {
         channels: &[crate::aov::Channel],
         frame: &mut FrameServices<'_>,
     ) -> (Vec<Pending>, usize) {
-        let mut met: Vec<(Met, f32)> = Vec::with_capacity(pending.len());
+        let mut met: Vec<(Met<'_>, f32)> = Vec::with_capacity(pending.len());
         for (lane, p) in pending.iter().enumerate() {
             if let Some(hit) = self.scene.accel.intersect(&p.ray) {
-                let (piece, corner, prim) = self.scene.around(&hit);
+                let (region, corner, prim) = self.scene.around(&hit);
                 let m = Met {
                     lane,
                     prim,
-                    piece,
+                    region,
                     corner,
                     origin: p.ray.org,
                 };
@@ -154,7 +154,7 @@ impl Tracer<'_> {
         counts.traced.fetch_add(pending.len(), Relaxed);
         counts.hits.fetch_add(met.len(), Relaxed);
         met.sort_by_key(|(m, _)| (m.prim, m.lane));
-        let (hits, distances): (Vec<Met>, Vec<f32>) = met.into_iter().unzip();
+        let (hits, distances): (Vec<Met<'_>>, Vec<f32>) = met.into_iter().unzip();
         let width = crate::aov::width(channels);
         let mut onward = Vec::new();
         let mut shaded = 0;

@@ -190,11 +190,11 @@ impl Tracer<'_> {
                 if let Some(h) = self.scene.accel.intersect(&ray) {
                     casts[slot].length = h.t;
                     hit[slot] = true;
-                    let (piece, corner, prim) = self.scene.around(&h);
+                    let (region, corner, prim) = self.scene.around(&h);
                     met.push(Met {
                         lane: slot,
                         prim,
-                        piece,
+                        region,
                         corner,
                         origin: org,
                     });
@@ -244,7 +244,7 @@ impl Tracer<'_> {
     /// Shades the loop's hits as far as its outputs need and writes what they read.
     fn shade_gathered(
         &self,
-        met: &mut [Met],
+        met: &mut [Met<'_>],
         outputs: &[Option<(Source, usize)>],
         values: &mut [Option<GatherOutput>],
         n: usize,

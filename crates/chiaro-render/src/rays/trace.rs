@@ -20,7 +20,7 @@
 use std::sync::atomic::Ordering::Relaxed;
 
 use chiaro_bvh::{Hit, Ray};
-use chiaro_geom::Piece;
+use chiaro_geom::Region;
 use chiaro_math::buffers;
 use chiaro_vm::{Grid, Lanes, Layout, RendererCall, Report, Src};
 
@@ -59,12 +59,12 @@ const TRACE_SALT: u32 = 0x7472_6163;
 const TRANSMISSION_SALT: u32 = 0x7472_6e73;
 
 /// A ray's hit made ready to shade: the lane that cast it (or for `gather`, its slot
-/// among the loop's rays), the primitive met, the piece of one micropolygon around the
+/// among the loop's rays), the primitive met, the region of one micropolygon around the
 /// hit, which of its four corners the hit is, and the ray's origin.
-pub(super) struct Met {
+pub(super) struct Met<'a> {
     pub lane: usize,
     pub prim: usize,
-    pub piece: Piece,
+    pub region: Region<'a>,
     pub corner: usize,
     pub origin: [f32; 3],
 }
@@ -95,10 +95,10 @@ impl RayScene {
         self.side(prim) * self.side(prim)
     }
 
-    /// The piece of one micropolygon at the camera's rate with the hit at a corner (the
+    /// The region of one micropolygon at the camera's rate with the hit at a corner (the
     /// first for a hit shaded alone), in the hit primitive's parameters; which corner; the
     /// primitive.
-    pub(super) fn around(&self, hit: &Hit) -> (Piece, usize, usize) {
+    pub(super) fn around(&self, hit: &Hit) -> (Region<'_>, usize, usize) {
         let object = self.object(hit);
         let (grid, triangle) = object.grid(hit.primitive);
         let cell = triangle as usize / 2;
@@ -128,8 +128,7 @@ impl RayScene {
         } else {
             (span(u, grid.step.0), span(v, grid.step.1))
         };
-        let piece = Piece { u, v, ..p.clone() };
-        (piece, 2 * cv + cu, object.prim)
+        (Region { of: p, u, v }, 2 * cv + cu, object.prim)
     }
 }
 
@@ -160,7 +159,7 @@ pub(super) const BATCH: usize = 1024;
 
 /// The runs of `hits` (sorted by primitive) shaded together: one primitive's, `most` at
 /// most.
-pub(super) fn batches(hits: &[Met], most: usize) -> Vec<std::ops::Range<usize>> {
+pub(super) fn batches(hits: &[Met<'_>], most: usize) -> Vec<std::ops::Range<usize>> {
     let mut out = Vec::new();
     let mut start = 0;
     while start < hits.len() {
@@ -414,14 +413,14 @@ impl<'a> Tracer<'a> {
         (out, plane, comps): (&mut [f32], usize, usize),
         frame: &mut FrameServices<'_>,
     ) -> Vec<Onward> {
-        let mut met: Vec<(Met, usize, f32)> = Vec::with_capacity(rays.len());
+        let mut met: Vec<(Met<'_>, usize, f32)> = Vec::with_capacity(rays.len());
         for (i, o) in rays.iter().enumerate() {
             if let Some(hit) = self.scene.accel.intersect(&o.ray) {
-                let (piece, corner, prim) = self.scene.around(&hit);
+                let (region, corner, prim) = self.scene.around(&hit);
                 let m = Met {
                     lane: o.lane,
                     prim,
-                    piece,
+                    region,
                     corner,
                     origin: o.from,
                 };
@@ -432,7 +431,7 @@ impl<'a> Tracer<'a> {
         counts.traced.fetch_add(rays.len(), Relaxed);
         counts.hits.fetch_add(met.len(), Relaxed);
         met.sort_by_key(|(m, i, _)| (m.prim, m.lane, *i));
-        let (hits, cast): (Vec<Met>, Vec<(usize, f32)>) =
+        let (hits, cast): (Vec<Met<'_>>, Vec<(usize, f32)>) =
             met.into_iter().map(|(m, i, t)| (m, (i, t))).unzip();
         let mut next = Vec::new();
         for batch in batches(&hits, BATCH) {
@@ -641,7 +640,7 @@ impl<'a> Tracer<'a> {
     /// are one level deeper than these.
     pub(super) fn shade(
         &self,
-        group: &[Met],
+        group: &[Met<'_>],
         channels: Option<&[Channel]>,
         frame: &mut FrameServices<'_>,
     ) -> Surfaced {
@@ -652,13 +651,13 @@ impl<'a> Tracer<'a> {
     /// camera's grids).
     pub(super) fn shade_at(
         &self,
-        group: &[Met],
+        group: &[Met<'_>],
         channels: Option<&[Channel]>,
         frame: &mut FrameServices<'_>,
         depth: u32,
     ) -> Surfaced {
         let prim = group[0].prim;
-        let pieces: Vec<Piece> = group.iter().map(|m| m.piece.clone()).collect();
+        let regions: Vec<Region<'_>> = group.iter().map(|m| m.region).collect();
         let (side, per) = (self.scene.side(prim), self.scene.points_per_hit(prim));
         let n = per * group.len();
         let mut origins = buffers::take(3 * n);
@@ -680,7 +679,7 @@ impl<'a> Tracer<'a> {
         let mut report = Report::new();
         let s = self.hider.shade_blocks(
             &self.prims[prim],
-            (&pieces, side),
+            (&regions, side),
             &origins,
             channels,
             &mut deeper,

@@ -28,7 +28,7 @@ struct Brought {
 
 impl Brought {
     /// The hits of `group` from the grid they were shaded on (`per` points a hit).
-    fn of(s: &Surfaced, group: &[Met], per: usize) -> Brought {
+    fn of(s: &Surfaced, group: &[Met<'_>], per: usize) -> Brought {
         let (n, points) = (group.len(), per * group.len());
         let pick = |v: &[f32]| {
             let mut out = buffers::take(3 * n);
@@ -49,7 +49,7 @@ impl Brought {
     }
 
     /// Writes the hits' colours and opacities back where the grid has them.
-    fn into_grid(self, s: &mut Surfaced, group: &[Met], per: usize) {
+    fn into_grid(self, s: &mut Surfaced, group: &[Met<'_>], per: usize) {
         let (n, points) = (group.len(), per * group.len());
         for (b, m) in group.iter().enumerate() {
             for k in 0..3 {
@@ -68,7 +68,7 @@ impl Tracer<'_> {
     /// segments, changing the colours and opacities of the grid they were shaded on.
     pub(super) fn through_volumes(
         &self,
-        group: &[Met],
+        group: &[Met<'_>],
         s: &mut Surfaced,
         frame: &mut FrameServices<'_>,
     ) {
