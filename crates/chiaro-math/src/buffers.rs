@@ -17,11 +17,15 @@ const KEPT: usize = 48;
 
 thread_local! {
     static SPARE: RefCell<Vec<Vec<f32>>> = const { RefCell::new(Vec::new()) };
+    static LITTLE: RefCell<Vec<Vec<f32>>> = const { RefCell::new(Vec::new()) };
 }
 
-/// Below this many floats a buffer is `malloc`'s to keep: its small sizes are fast, and a
-/// grid-sized spare handed out for a parameter's one value came back holding one value,
-/// so the next grid's plane found no spare its length and was filled out with zeros.
+/// Below this many floats a buffer is a little one: little ones are kept apart, each with
+/// room for this many, since a grid-sized spare handed out for a parameter's one value
+/// came back holding one value, and the next grid's plane found no spare its length and
+/// was filled out with zeros. A batch of ray hits is a grid of a few points, its planes
+/// all little: from `malloc` they were some 870 000 trips there and back a frame of
+/// `rays_hd` at a quarter of its size.
 const SMALL: usize = 64;
 
 /// A spare of at least `len` values where there is one, else any (it grows once).
@@ -33,10 +37,19 @@ fn spare(len: usize) -> Option<Vec<f32>> {
     })
 }
 
+/// A little buffer, empty, with room for `SMALL` values.
+fn little() -> Vec<f32> {
+    LITTLE
+        .with(|s| s.borrow_mut().pop())
+        .unwrap_or_else(|| Vec::with_capacity(SMALL))
+}
+
 /// An empty buffer with room for `len` values, a spare's where there is one.
 pub fn with_room(len: usize) -> Vec<f32> {
     if len < SMALL {
-        return Vec::with_capacity(len);
+        let mut v = little();
+        v.clear();
+        return v;
     }
     let mut v = spare(len).unwrap_or_default();
     v.clear();
@@ -48,10 +61,11 @@ pub fn with_room(len: usize) -> Vec<f32> {
 /// they hold is whatever their last use left. One at least that long is looked for
 /// first, since a shorter one is filled out with zeros (or moved to grow).
 pub fn take(len: usize) -> Vec<f32> {
-    if len < SMALL {
-        return vec![0.0; len];
-    }
-    let mut v = spare(len).unwrap_or_default();
+    let mut v = if len < SMALL {
+        little()
+    } else {
+        spare(len).unwrap_or_default()
+    };
     v.truncate(len);
     v.resize(len, 0.0);
     v
@@ -71,13 +85,15 @@ pub fn copy(values: &[f32]) -> Vec<f32> {
     v
 }
 
-/// Gives a buffer back for the next `with_room` or `take` on this thread (a small one to
-/// `malloc`).
+/// Gives a buffer back for the next `with_room` or `take` on this thread (one with less
+/// room than a little one's to `malloc`).
 pub fn give(v: Vec<f32>) {
-    if v.capacity() < SMALL {
-        return;
-    }
-    SPARE.with(|s| {
+    let kept = match v.capacity() {
+        c if c < SMALL => return,
+        SMALL => &LITTLE,
+        _ => &SPARE,
+    };
+    kept.with(|s| {
         let mut s = s.borrow_mut();
         if s.len() < KEPT {
             s.push(v);
@@ -103,11 +119,24 @@ mod tests {
     }
 
     #[test]
-    fn a_small_buffer_takes_no_spare() {
-        give(copy(&[2.0; SMALL]));
-        let small = copy(&[3.0]);
-        assert!(small.capacity() < SMALL);
-        give(small);
-        assert_eq!(take(SMALL), vec![2.0; SMALL]);
+    fn a_little_buffer_comes_back_for_little_ones_only() {
+        let v = with_room(3);
+        assert_eq!(v.capacity(), SMALL);
+        let at = v.as_ptr();
+        give(v);
+        let plane = take(2 * SMALL);
+        assert_ne!(plane.as_ptr(), at, "a grid's plane is no little one");
+        let w = take(5);
+        assert_eq!((w.as_ptr(), w.len()), (at, 5));
+        give(plane);
+        give(w);
+    }
+
+    #[test]
+    fn a_buffer_with_less_room_than_a_little_one_is_not_kept() {
+        let kept = || LITTLE.with(|s| s.borrow().len()) + SPARE.with(|s| s.borrow().len());
+        let before = kept();
+        give(Vec::with_capacity(3));
+        assert_eq!(kept(), before);
     }
 }
