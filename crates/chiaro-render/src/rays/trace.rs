@@ -90,14 +90,15 @@ impl RayScene {
         }
     }
 
-    /// How many points of the grid its batch is shaded on a hit on `prim` has.
+    /// How many points a hit on `prim` has on the grid its batch is shaded on.
     pub(super) fn points_per_hit(&self, prim: usize) -> usize {
         self.side(prim) * self.side(prim)
     }
 
-    /// The region of one micropolygon at the camera's rate with the hit at a corner (the
-    /// first for a hit shaded alone), in the hit primitive's parameters; which corner; the
-    /// primitive.
+    /// The region of one micropolygon at the camera's rate with the hit at a corner, in
+    /// the hit primitive's parameters; which corner; the primitive. A hit shaded alone is
+    /// the first corner of a region reaching on from it (past the surface's edge, maybe:
+    /// only that corner is diced, the region's size is its steps `du` and `dv`).
     pub(super) fn around(&self, hit: &Hit) -> (Region<'_>, usize, usize) {
         let object = self.object(hit);
         let (grid, triangle) = object.grid(hit.primitive);
