@@ -136,20 +136,11 @@ impl Tracer<'_> {
         channels: &[crate::aov::Channel],
         frame: &mut FrameServices<'_>,
     ) -> (Vec<Pending>, usize) {
-        let mut met: Vec<(Met<'_>, f32)> = Vec::with_capacity(pending.len());
-        for (lane, p) in pending.iter().enumerate() {
-            if let Some(hit) = self.scene.accel.intersect(&p.ray) {
-                let (region, corner, prim) = self.scene.around(&hit);
-                let m = Met {
-                    lane,
-                    prim,
-                    region,
-                    corner,
-                    origin: p.ray.org,
-                };
-                met.push((m, hit.t));
-            }
-        }
+        let mut met: Vec<(Met<'_>, f32)> = pending
+            .iter()
+            .enumerate()
+            .filter_map(|(lane, p)| self.scene.meet(&p.ray, lane, p.ray.org))
+            .collect();
         let counts = &self.scene.counts;
         counts.traced.fetch_add(pending.len(), Relaxed);
         counts.hits.fetch_add(met.len(), Relaxed);

@@ -187,17 +187,10 @@ impl Tracer<'_> {
                     tfar: options.reach.far(lane),
                     mask: super::TRACE,
                 };
-                if let Some(h) = self.scene.accel.intersect(&ray) {
-                    casts[slot].length = h.t;
+                if let Some((m, t)) = self.scene.meet(&ray, slot, org) {
+                    casts[slot].length = t;
                     hit[slot] = true;
-                    let (region, corner, prim) = self.scene.around(&h);
-                    met.push(Met {
-                        lane: slot,
-                        prim,
-                        region,
-                        corner,
-                        origin: org,
-                    });
+                    met.push(m);
                 }
             }
         }

@@ -660,19 +660,20 @@ impl RayObject {
 mod tests {
     use super::*;
 
+    /// The bilinear patch with these corners, (0, 0), (1, 0), (0, 1), (1, 1) in turn.
+    fn bilinear(corners: [[f32; 3]; 4]) -> Piece {
+        let corners = corners.map(|[x, y, z]| Point3::new(x, y, z));
+        Piece::whole(chiaro_geom::Surface::Bilinear { corners }, Vec::new())
+    }
+
     /// The square [0, 1]² of the plane z = 0.
     fn unit_square() -> Piece {
-        Piece::whole(
-            chiaro_geom::Surface::Bilinear {
-                corners: [
-                    Point3::new(0.0, 0.0, 0.0),
-                    Point3::new(1.0, 0.0, 0.0),
-                    Point3::new(0.0, 1.0, 0.0),
-                    Point3::new(1.0, 1.0, 0.0),
-                ],
-            },
-            Vec::new(),
-        )
+        bilinear([
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+        ])
     }
 
     /// The disk of radius 1 round the z axis.
@@ -708,29 +709,19 @@ mod tests {
         assert!(affine(&square));
         let half = square.split(true)[1].clone();
         assert!(affine(&half), "a part of a parallelogram is one");
-        let slanted = Piece::whole(
-            chiaro_geom::Surface::Bilinear {
-                corners: [
-                    Point3::new(0.0, 0.0, 0.0),
-                    Point3::new(2.0, 0.0, 0.0),
-                    Point3::new(1.0, 1.0, 5.0),
-                    Point3::new(3.0, 1.0, 5.0),
-                ],
-            },
-            Vec::new(),
-        );
+        let slanted = bilinear([
+            [0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [1.0, 1.0, 5.0],
+            [3.0, 1.0, 5.0],
+        ]);
         assert!(affine(&slanted));
-        let trapezoid = Piece::whole(
-            chiaro_geom::Surface::Bilinear {
-                corners: [
-                    Point3::new(0.0, 0.0, 0.0),
-                    Point3::new(2.0, 0.0, 0.0),
-                    Point3::new(0.5, 1.0, 0.0),
-                    Point3::new(1.5, 1.0, 0.0),
-                ],
-            },
-            Vec::new(),
-        );
+        let trapezoid = bilinear([
+            [0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [0.5, 1.0, 0.0],
+            [1.5, 1.0, 0.0],
+        ]);
         assert!(!affine(&trapezoid), "flat, but its parameters bend");
         assert!(!affine(&unit_disk()));
     }

@@ -95,11 +95,26 @@ impl RayScene {
         self.side(prim) * self.side(prim)
     }
 
+    /// What `ray` meets, made ready to shade for `lane` (`origin` where the ray's segment
+    /// began), and how far along the ray.
+    pub(super) fn meet(&self, ray: &Ray, lane: usize, origin: [f32; 3]) -> Option<(Met<'_>, f32)> {
+        let hit = self.accel.intersect(ray)?;
+        let (region, corner, prim) = self.around(&hit);
+        let met = Met {
+            lane,
+            prim,
+            region,
+            corner,
+            origin,
+        };
+        Some((met, hit.t))
+    }
+
     /// The region of one micropolygon at the camera's rate with the hit at a corner, in
     /// the hit primitive's parameters; which corner; the primitive. A hit shaded alone is
     /// the first corner of a region reaching on from it (past the surface's edge, maybe:
     /// only that corner is diced, the region's size is its steps `du` and `dv`).
-    pub(super) fn around(&self, hit: &Hit) -> (Region<'_>, usize, usize) {
+    fn around(&self, hit: &Hit) -> (Region<'_>, usize, usize) {
         let object = self.object(hit);
         let (grid, triangle) = object.grid(hit.primitive);
         let cell = triangle as usize / 2;
@@ -416,16 +431,8 @@ impl<'a> Tracer<'a> {
     ) -> Vec<Onward> {
         let mut met: Vec<(Met<'_>, usize, f32)> = Vec::with_capacity(rays.len());
         for (i, o) in rays.iter().enumerate() {
-            if let Some(hit) = self.scene.accel.intersect(&o.ray) {
-                let (region, corner, prim) = self.scene.around(&hit);
-                let m = Met {
-                    lane: o.lane,
-                    prim,
-                    region,
-                    corner,
-                    origin: o.from,
-                };
-                met.push((m, i, hit.t));
+            if let Some((m, t)) = self.scene.meet(&o.ray, o.lane, o.from) {
+                met.push((m, i, t));
             }
         }
         let counts = &self.scene.counts;
