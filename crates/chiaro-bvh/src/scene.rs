@@ -124,9 +124,7 @@ impl Scene {
                 }
             }
         }
-        let alone = triangles.is_empty()
-            && instances.len() == 1
-            && instances[0].object_from_world == affine(&Matrix4::IDENTITY);
+        let alone = triangles.is_empty() && instances.len() == 1;
         Accel {
             triangles: Triangles::new(&triangles, &ids),
             instances: Instances::new(instances),
@@ -207,14 +205,28 @@ struct Instance {
     mask: u32,
 }
 
+impl Instance {
+    /// The ray in the instance's space, meeting what lies nearer than `tfar`: its
+    /// direction is moved unnormalised, so distances along it are the same there.
+    fn local(&self, ray: &Ray, tfar: f32) -> Ray {
+        let m = &self.object_from_world;
+        Ray {
+            org: apply(m, ray.org, true),
+            dir: apply(m, ray.dir, false),
+            tnear: ray.tnear,
+            tfar,
+            mask: ray.mask,
+        }
+    }
+}
+
 /// A committed scene: trace rays through it from any thread.
 pub struct Accel {
     triangles: Triangles,
     instances: Instances,
-    /// Whether the scene is one instance, unmoved, and nothing else: a ray goes straight
-    /// into its tree, as it would after walking this one's root and leaf and moving the
-    /// ray by the identity (a tenth of the walk of `rays_hd`'s rays, a scene of one ray
-    /// mask).
+    /// Whether the scene is one instance and nothing else: a ray, moved into its space,
+    /// goes straight into its tree, as it would after walking this one's root and leaf (a
+    /// tenth of the walk of `rays_hd`'s rays, a scene of one ray mask).
     alone: bool,
 }
 
@@ -260,10 +272,13 @@ impl Accel {
             if inst.mask & ray.mask == 0 {
                 return None;
             }
-            return inst.of.traverse(ray, any).map(|h| Hit {
-                instance: Some(inst.geometry),
-                ..h
-            });
+            return inst
+                .of
+                .traverse(&inst.local(ray, ray.tfar), any)
+                .map(|h| Hit {
+                    instance: Some(inst.geometry),
+                    ..h
+                });
         }
         #[cfg(target_arch = "x86_64")]
         if chiaro_math::cpu::avx2() {
@@ -318,15 +333,7 @@ impl Accel {
             if inst.mask & ray.mask == 0 {
                 return None;
             }
-            let m = &inst.object_from_world;
-            let local = Ray {
-                org: apply(m, ray.org, true),
-                dir: apply(m, ray.dir, false),
-                tnear: ray.tnear,
-                tfar: reach,
-                mask: ray.mask,
-            };
-            inst.of.traverse(&local, any).map(|h| Hit {
+            inst.of.traverse(&inst.local(ray, reach), any).map(|h| Hit {
                 instance: Some(inst.geometry),
                 ..h
             })
@@ -632,18 +639,35 @@ mod tests {
                 [q.x, q.y, q.z]
             })
             .collect();
-        let mut world = Scene::new();
-        let a = world.attach(Geometry::Instance {
-            of: Arc::clone(&object),
-            world_from_object: m,
-            mask: 1,
-        });
-        world.attach(Geometry::Instance {
-            of: object,
-            world_from_object: Matrix4::translate(-30.0, 0.0, 0.0),
-            mask: 1,
-        });
-        let accel = world.commit();
+        // Alone in its scene (the ray goes straight into its tree) and beside another.
+        for alone in [true, false] {
+            let mut world = Scene::new();
+            let a = world.attach(Geometry::Instance {
+                of: Arc::clone(&object),
+                world_from_object: m,
+                mask: 1,
+            });
+            if !alone {
+                world.attach(Geometry::Instance {
+                    of: Arc::clone(&object),
+                    world_from_object: Matrix4::translate(-30.0, 0.0, 0.0),
+                    mask: 1,
+                });
+            }
+            let accel = world.commit();
+            assert_eq!(accel.alone, alone);
+            aimed_at_moved(&mut g, &accel, (&moved, &triangles), a);
+        }
+    }
+
+    /// Rays from around the moved triangles towards points inside their box meet what a
+    /// test of every triangle meets, through instance `a`.
+    fn aimed_at_moved(
+        g: &mut Numbers,
+        accel: &Accel,
+        (moved, triangles): (&[[f32; 3]], &[[u32; 3]]),
+        a: u32,
+    ) {
         let mut hits = 0;
         for _ in 0..1000 {
             // From around the moved object towards a point inside its box.
@@ -652,7 +676,7 @@ mod tests {
                 [o[0] + 10.0, o[1], o[2]],
                 [aim[0] - o[0], aim[1] - o[1], aim[2] - o[2]],
             );
-            let want = brute(&moved, &triangles, &ray);
+            let want = brute(moved, triangles, &ray);
             let got = accel.intersect(&ray);
             match (got, want) {
                 (Some(h), Some((t, p))) => {

@@ -1,5 +1,5 @@
 //! What rays meet: every primitive visible to rays or casting shadows, diced and displaced
-//! as the hider dices it, in camera space, in a `chiaro-bvh` tree with the others the same
+//! as the hider dices it, in a `chiaro-bvh` tree (built in world space, `tree_space`) with the others the same
 //! rays meet (one tree for each ray mask, each under an instance in the frame's tree),
 //! built before the first bucket and kept for the frame. Each diced grid is remembered
 //! with its piece, so a hit is known by the primitive's own parameters and shaded as a
@@ -73,10 +73,10 @@ struct RayObject {
     first: Vec<u32>,
 }
 
-/// A primitive's grids with their camera-space points, by the primitive's place.
+/// A primitive's grids with their points in the trees' space, by the primitive's place.
 type Gridded = (usize, Vec<(RayGrid, Vec<[f32; 3]>)>);
 
-/// One piece's grids with their camera-space points, by its primitive's place, and what
+/// One piece's grids with their points in the trees' space, by its primitive's place, and what
 /// its displacement shader reported and printed.
 type Diced = (usize, Vec<(RayGrid, Vec<[f32; 3]>)>, Report, String);
 
@@ -472,6 +472,20 @@ fn triangles(nu: usize, nv: usize) -> Vec<[u32; 3]> {
     out
 }
 
+/// The space the trees are built in, as matrices from camera space and back: world space,
+/// where a scene's floors and walls usually run along the axes. A floor tilted in camera
+/// space has a box as deep as the scene, which every ray of `rays_hd` entered to test the
+/// floor's two triangles (a fifth of the triangles its rays tested); in world space the
+/// box is flat. Rays are moved there by the instance over each tree, along a direction
+/// moved with them, so their distances are the same. Camera space where the camera's
+/// transform has no inverse.
+fn tree_space(camera: &Camera) -> (Matrix4, Matrix4) {
+    match camera.camera_from_world.inverse() {
+        Some(world_from_camera) => (world_from_camera, camera.camera_from_world),
+        None => (Matrix4::IDENTITY, Matrix4::IDENTITY),
+    }
+}
+
 impl RayScene {
     /// Dices and displaces the pieces of every primitive visible to rays (`pieces` by the
     /// primitive's place; with `camera_rays`, to the camera's too) and builds their trees:
@@ -485,6 +499,7 @@ impl RayScene {
         (grid_size, camera_rays): (usize, bool),
         services: &(dyn Fn() -> crate::scene::FrameServices<'a> + Sync),
     ) -> (RayScene, Report, String) {
+        let (world_from_camera, camera_from_world) = tree_space(hider.camera);
         let work: Vec<(usize, &Piece)> = pieces
             .iter()
             .enumerate()
@@ -516,8 +531,13 @@ impl RayScene {
                              ng,
                          }| {
                             let n = (nu + 1) * (nv + 1);
-                            let positions = (0..n).map(|k| [p[k], p[n + k], p[2 * n + k]]);
-                            let positions = positions.collect();
+                            let positions = (0..n)
+                                .map(|k| {
+                                    let q = Point3::new(p[k], p[n + k], p[2 * n + k]);
+                                    let q = world_from_camera.transform_point(q);
+                                    [q.x, q.y, q.z]
+                                })
+                                .collect();
                             [p, ng].into_iter().for_each(chiaro_math::buffers::give);
                             let grid = RayGrid {
                                 piece,
@@ -570,7 +590,7 @@ impl RayScene {
         for ((group, accel), m) in built.into_iter().zip(masks) {
             scene.attach(Geometry::Instance {
                 of: Arc::new(accel),
-                world_from_object: Matrix4::IDENTITY,
+                world_from_object: camera_from_world,
                 mask: m,
             });
             list.push(group);
