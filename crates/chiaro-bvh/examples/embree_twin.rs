@@ -9,13 +9,15 @@
 //! cargo build --release -p chiaro-bvh --example embree_twin
 //! for i in 1 2 3 4 5; do target/release/examples/embree_twin; ./embree_limit; done
 //! ```
+//!
+//! `embree_twin grid` measures the same quads given as a grid (`Geometry::Grids`).
 
 #[path = "../benches/shared/height_field.rs"]
 mod height_field;
 
 use std::time::Instant;
 
-use height_field::{coherent, commit, incoherent, Lcg};
+use height_field::{coherent, commit_as, incoherent, Lcg};
 
 /// Rays of each kind, as the C program casts.
 const RAYS: usize = 4_000_000;
@@ -25,8 +27,11 @@ fn main() {
         .num_threads(1)
         .build()
         .expect("a thread pool of one");
+    // `grid`: the height field as one grid of quads (`Geometry::Grids`), as the renderer
+    // gives its own; the C program gives Embree triangles.
+    let grid = std::env::args().nth(1).as_deref() == Some("grid");
     let begun = Instant::now();
-    let accel = one.install(commit);
+    let accel = one.install(|| commit_as(grid));
     let build = begun.elapsed().as_secs_f64();
     let mut g = Lcg(1);
     for kind in ["coherent", "incoherent"] {

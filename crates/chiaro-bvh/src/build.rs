@@ -11,10 +11,6 @@ use crate::node::{Child, Node, WIDTH};
 
 /// Bins per axis.
 const BINS: usize = 16;
-/// The most primitives a leaf holds: one packet of triangles. Leaves of two packets had the
-/// heuristic keep pairs a ray tested both of where it needed one (the height field's
-/// incoherent rays 12% slower, its coherent ones 7%).
-pub(crate) const LEAF_MAX: usize = 4;
 /// The fewest references whose two halves are built in parallel: below, a task costs more
 /// than it saves.
 const PARALLEL: usize = 4096;
@@ -155,7 +151,7 @@ pub(crate) fn build(boxes: &[Bounds], packet: usize) -> Tree {
         .filter(|(_, b)| !b.is_empty())
         .map(|(i, b)| PrimRef::new(b, i as u32))
         .collect();
-    let mut binary = Vec::with_capacity(2 * refs.len() / LEAF_MAX.max(1) + 1);
+    let mut binary = Vec::with_capacity(2 * refs.len() / packet.most() + 1);
     let (bounds, centers) = boxes_of(&refs);
     if !refs.is_empty() {
         split(&mut refs, 0, (bounds, centers), packet, &mut binary);
@@ -199,7 +195,8 @@ fn split(
     // A split costs at least a node's visit: where a leaf would take no more tests than
     // that, none is cheaper and the search is left out (it was a fifth of the build's
     // instructions, in the tree's last levels).
-    if count <= 1 || (count <= LEAF_MAX && tests(count) <= TRAVERSAL_COST) {
+    let most = packet.most();
+    if count <= 1 || (count <= most && tests(count) <= TRAVERSAL_COST) {
         return leaf(out);
     }
     // Halves the list as it is: every centroid in one place.
@@ -212,7 +209,7 @@ fn split(
         (mid, sides)
     };
     let (mid, sides) = match best_split(refs, bounds, centers, packet) {
-        Some(best) if count > LEAF_MAX || best.cost < tests(count) => {
+        Some(best) if count > most || best.cost < tests(count) => {
             let (n, left, right) = partition(refs, best.axis, best.at);
             if n == 0 || n == count {
                 halve(refs)
@@ -224,7 +221,7 @@ fn split(
                 (n, sides)
             }
         }
-        None if count > LEAF_MAX => halve(refs),
+        None if count > most => halve(refs),
         _ => return leaf(out),
     };
     let (on_left, on_right) = refs.split_at_mut(mid);
@@ -253,6 +250,15 @@ fn split(
 struct Packets(u32);
 
 impl Packets {
+    /// The most primitives a leaf holds: one packet. Leaves of two packets of triangles had
+    /// the heuristic keep pairs a ray tested both of where it needed one (the height
+    /// field's incoherent rays 12% slower, its coherent ones 7%); leaves of four blocks of
+    /// a grid, each tested on its own, made its coherent rays a third slower than its
+    /// triangles'.
+    fn most(self) -> usize {
+        1 << self.0
+    }
+
     /// The tests of a leaf of `n` primitives, for the heuristic: a shift, where a division
     /// by a packet size only known when running took a tenth of finding the splits.
     #[inline]
@@ -419,8 +425,9 @@ mod tests {
             .collect()
     }
 
-    /// Every primitive sits in exactly one leaf, and each node's box holds its children's.
-    fn check(tree: &Tree, boxes: &[Bounds]) {
+    /// Every primitive sits in exactly one leaf of at most `packet`, and each node's box
+    /// holds its children's.
+    fn check(tree: &Tree, boxes: &[Bounds], packet: usize) {
         let mut seen = vec![0; boxes.len()];
         let mut stack = vec![0u32];
         while let Some(n) = stack.pop() {
@@ -439,7 +446,7 @@ mod tests {
                         stack.push(c);
                     }
                     Child::Leaf { start, count } => {
-                        assert!(count as usize <= LEAF_MAX);
+                        assert!(count as usize <= packet);
                         for &p in &tree.order[start as usize..(start + count) as usize] {
                             seen[p as usize] += 1;
                             assert_eq!(boxes[p as usize].union(b), b);
@@ -455,8 +462,8 @@ mod tests {
     fn every_primitive_lands_in_one_leaf_inside_its_ancestors() {
         for n in [1, 2, 5, 9, 100, 1000, 3 * PARALLEL] {
             let boxes = unit_boxes(n);
-            check(&build(&boxes, 1), &boxes);
-            check(&build(&boxes, 4), &boxes);
+            check(&build(&boxes, 1), &boxes, 1);
+            check(&build(&boxes, 4), &boxes, 4);
         }
     }
 
@@ -478,7 +485,7 @@ mod tests {
     fn coincident_primitives_still_split_into_small_leaves() {
         let boxes = vec![Bounds::of_points(&[[0.0; 3], [1.0; 3]]); 100];
         let tree = build(&boxes, 1);
-        check(&tree, &boxes);
+        check(&tree, &boxes, 1);
         assert!(tree.nodes.len() > 1);
     }
 

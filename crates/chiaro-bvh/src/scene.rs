@@ -10,10 +10,11 @@ use chiaro_math::Matrix4;
 
 use crate::bounds::Bounds;
 use crate::build::{build, Tree};
+use crate::grid::{Block, Grid, Shape};
 #[cfg(test)]
 use crate::node::Node;
 use crate::node::{BoxRay, Child, MAX_PRIMITIVES, WIDTH};
-use crate::triangle::{Packet, TriangleRay};
+use crate::triangle::{Packet, TriangleHit, TriangleRay};
 
 /// A ray from `org` along `dir` (of any length: `t` counts lengths of `dir`), meeting
 /// surfaces between `tnear` and `tfar`, and the instances whose mask shares a bit with
@@ -41,9 +42,11 @@ impl Ray {
     }
 }
 
-/// The nearest surface a ray meets: the distance, the barycentrics of the triangle's
-/// second and third vertices, the geometry (by the id `attach` gave) and its triangle,
-/// and the instance it was met through, when it was.
+/// The nearest surface a ray meets: the distance; on triangles, the barycentrics of the
+/// triangle's second and third vertices, on a grid where the hit lies across it (0 to 1
+/// along `u` and `v`); the geometry (by the id `attach` gave) and its triangle or grid
+/// (by its place in the geometry's list); and the instance it was met through, when it
+/// was.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
     pub t: f32,
@@ -60,6 +63,12 @@ pub enum Geometry {
     Triangles {
         positions: Vec<[f32; 3]>,
         triangles: Vec<[u32; 3]>,
+    },
+    /// Grids of quads among `positions` (`Grid`): what a renderer dices, met in a third
+    /// of the memory of their triangles.
+    Grids {
+        positions: Vec<[f32; 3]>,
+        grids: Vec<Grid>,
     },
     /// A committed scene placed by `world_from_object` (RenderMan's row-vector matrices),
     /// met by the rays whose mask shares a bit with `mask`.
@@ -88,10 +97,13 @@ impl Scene {
     }
 
     /// Builds the tree. Triangles whose vertex indices are out of range, or that are
-    /// degenerate to a point, are left out; an instance whose matrix has no inverse too.
+    /// degenerate to a point, are left out; a grid reaching past its points, or an
+    /// instance whose matrix has no inverse, too.
     pub fn commit(self) -> Accel {
         let mut triangles = Vec::new();
         let mut ids = Vec::new();
+        let mut blocks = Vec::new();
+        let mut shapes = Vec::new();
         let mut instances = Vec::new();
         for (g, geometry) in self.geometries.into_iter().enumerate() {
             match geometry {
@@ -104,6 +116,19 @@ impl Scene {
                         if let [Some(a), Some(b), Some(c)] = v {
                             triangles.push([a, b, c]);
                             ids.push((g as u32, p as u32));
+                        }
+                    }
+                }
+                Geometry::Grids { positions, grids } => {
+                    for (index, grid) in grids.into_iter().enumerate() {
+                        if let Some(more) = Block::of(&positions, grid, shapes.len() as u32) {
+                            blocks.extend(more);
+                            shapes.push(Shape {
+                                geometry: g as u32,
+                                index: index as u32,
+                                nu: grid.nu,
+                                nv: grid.nv,
+                            });
                         }
                     }
                 }
@@ -124,9 +149,10 @@ impl Scene {
                 }
             }
         }
-        let alone = triangles.is_empty() && instances.len() == 1;
+        let alone = triangles.is_empty() && blocks.is_empty() && instances.len() == 1;
         Accel {
             triangles: Triangles::new(&triangles, &ids),
+            blocks: Blocks::new(blocks, shapes),
             instances: Instances::new(instances),
             alone,
         }
@@ -179,6 +205,31 @@ impl Triangles {
     }
 }
 
+/// The grids' blocks: their tree, whose leaves are runs of blocks in the tree's order, and
+/// the grids.
+struct Blocks {
+    tree: Tree,
+    list: Vec<Block>,
+    shapes: Vec<Shape>,
+}
+
+impl Blocks {
+    fn new(mut list: Vec<Block>, shapes: Vec<Shape>) -> Blocks {
+        let mut boxes: Vec<Bounds> = list.iter().map(Block::bounds).collect();
+        boxes.truncate(MAX_PRIMITIVES);
+        list.truncate(MAX_PRIMITIVES);
+        let tree = build(&boxes, 1);
+        // In the tree's order, so a leaf's blocks lie side by side.
+        let mut slots: Vec<Option<Block>> = list.into_iter().map(Some).collect();
+        let list = tree
+            .order
+            .iter()
+            .filter_map(|&i| slots[i as usize].take())
+            .collect();
+        Blocks { tree, list, shapes }
+    }
+}
+
 /// The instances: their tree, whose leaves are runs of its order.
 struct Instances {
     tree: Tree,
@@ -223,6 +274,7 @@ impl Instance {
 /// A committed scene: trace rays through it from any thread.
 pub struct Accel {
     triangles: Triangles,
+    blocks: Blocks,
     instances: Instances,
     /// Whether the scene is one instance and nothing else: a ray, moved into its space,
     /// goes straight into its tree, as it would after walking this one's root and leaf (a
@@ -234,21 +286,21 @@ pub struct Accel {
 /// on in a `Vec`.
 const STACK: usize = 64;
 
-/// A hit in the triangles' own tree: the packet and lane stand for the ids, looked up once
-/// the nearest is known.
+/// A hit in the triangles' or the blocks' own tree: the packet or block and the lane stand
+/// for the ids, looked up once the nearest is known.
 #[derive(Clone, Copy)]
-struct PacketHit {
-    t: f32,
-    u: f32,
-    v: f32,
-    packet: u32,
+struct LeafHit {
+    h: TriangleHit,
+    item: u32,
     lane: u32,
 }
 
 impl Accel {
     /// The box around everything in the scene.
     pub fn bounds(&self) -> Bounds {
-        self.triangles.tree.bounds.union(self.instances.tree.bounds)
+        let t = &self.triangles.tree.bounds;
+        t.union(self.blocks.tree.bounds)
+            .union(self.instances.tree.bounds)
     }
 
     /// The nearest hit along the ray, if any.
@@ -294,36 +346,67 @@ impl Accel {
         self.walk_both::<true>(ray, any)
     }
 
-    /// The triangles' tree, then the instances' beyond what that found; with `any`, the
-    /// first hit found. `WIDE` only tells the two compiled copies apart.
+    /// The triangles' tree, the blocks' and the instances' beyond what those found; with
+    /// `any`, the first hit found. `WIDE` only tells the two compiled copies apart.
     #[inline(always)]
     fn walk_both<const WIDE: bool>(&self, ray: &Ray, any: bool) -> Option<Hit> {
         let mut tfar = ray.tfar;
         let boxes = BoxRay::new(ray.org, ray.dir, ray.tnear);
         let tris = TriangleRay::new(ray.org, ray.dir);
         let t = &self.triangles;
-        let near = walk::<WIDE, _>(&t.tree, &boxes, &mut tfar, any, |p, reach| {
-            let (lane, h) = tris.hit4(&t.packets[p as usize].packet, ray.tnear, reach)?;
-            Some(PacketHit {
-                t: h.t,
-                u: h.u,
-                v: h.v,
-                packet: p,
-                lane: lane as u32,
+        let mut near = None;
+        if !t.packets.is_empty() {
+            near = walk::<WIDE, _>(&t.tree, &boxes, &mut tfar, any, |p, reach| {
+                let (lane, h) = tris.hit4(&t.packets[p as usize].packet, ray.tnear, reach)?;
+                Some(LeafHit {
+                    h,
+                    item: p,
+                    lane: lane as u32,
+                })
             })
-        })
-        .map(|h| {
-            let (geometry, primitive) = t.packets[h.packet as usize].ids[h.lane as usize];
-            Hit {
-                t: h.t,
-                u: h.u,
-                v: h.v,
-                geometry,
-                primitive,
-                instance: None,
+            .map(|l| {
+                let (geometry, primitive) = t.packets[l.item as usize].ids[l.lane as usize];
+                Hit {
+                    t: l.h.t,
+                    u: l.h.u,
+                    v: l.h.v,
+                    geometry,
+                    primitive,
+                    instance: None,
+                }
+            });
+        }
+        if any && near.is_some() {
+            return near;
+        }
+        let b = &self.blocks;
+        if !b.list.is_empty() {
+            let met = walk::<WIDE, _>(&b.tree, &boxes, &mut tfar, any, |i, reach| {
+                let (lane, h) = b.list[i as usize].hit(&tris, ray.tnear, reach)?;
+                Some(LeafHit {
+                    h,
+                    item: i,
+                    lane: lane as u32,
+                })
+            });
+            if let Some(l) = met {
+                let block = &b.list[l.item as usize];
+                let shape = &b.shapes[block.grid as usize];
+                let (u, v) = block.across(shape, l.lane as usize, &l.h);
+                near = Some(Hit {
+                    t: l.h.t,
+                    u,
+                    v,
+                    geometry: shape.geometry,
+                    primitive: shape.index,
+                    instance: None,
+                });
+                if any {
+                    return near;
+                }
             }
-        });
-        if (any && near.is_some()) || self.instances.list.is_empty() {
+        }
+        if self.instances.list.is_empty() {
             return near;
         }
         let list = &self.instances.list;
@@ -347,9 +430,9 @@ trait Distance: Copy {
     fn t(&self) -> f32;
 }
 
-impl Distance for PacketHit {
+impl Distance for LeafHit {
     fn t(&self) -> f32 {
-        self.t
+        self.h.t
     }
 }
 
@@ -486,6 +569,7 @@ fn transform_bounds(m: &Matrix4, b: Bounds) -> Bounds {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::Grid;
 
     /// A small deterministic generator.
     struct Numbers(u64);
@@ -539,6 +623,89 @@ mod tests {
             }
         }
         best
+    }
+
+    /// A triangle as `Grid` numbers it, with its grid, quad and grid size.
+    type Placed = ([u32; 3], (u32, u32, u32, u32));
+
+    /// Two crumpled grids, of odd and even sizes, among one list of points, and their
+    /// triangles.
+    fn crumpled(g: &mut Numbers) -> (Vec<[f32; 3]>, Vec<Grid>, Vec<Placed>) {
+        let mut positions = Vec::new();
+        let mut grids = Vec::new();
+        let mut triangles = Vec::new();
+        for (index, (nu, nv)) in [(7u32, 5u32), (4, 6)].into_iter().enumerate() {
+            let first = positions.len() as u32;
+            for j in 0..=nv {
+                for i in 0..=nu {
+                    let d = g.point(0.3);
+                    positions.push([i as f32 + d[0], j as f32 + d[1], d[2] + 2.0 * index as f32]);
+                }
+            }
+            for j in 0..nv {
+                for i in 0..nu {
+                    let k = first + j * (nu + 1) + i;
+                    let place = (index as u32, j * nu + i, nu, nv);
+                    triangles.push(([k, k + 1, k + nu + 2], place));
+                    triangles.push(([k, k + nu + 2, k + nu + 1], place));
+                }
+            }
+            grids.push(Grid { first, nu, nv });
+        }
+        (positions, grids, triangles)
+    }
+
+    #[test]
+    fn a_grid_is_met_where_its_triangles_are() {
+        let mut g = Numbers(0x51ED_2701);
+        let (positions, grids, triangles) = crumpled(&mut g);
+        let mut scene = Scene::new();
+        scene.attach(Geometry::Triangles {
+            positions: Vec::new(),
+            triangles: Vec::new(),
+        });
+        scene.attach(Geometry::Grids {
+            positions: positions.clone(),
+            grids,
+        });
+        let accel = scene.commit();
+        let only: Vec<[u32; 3]> = triangles.iter().map(|t| t.0).collect();
+        let mut hits = 0;
+        for _ in 0..3000 {
+            let o = g.point(1.0);
+            let ray = Ray::new(
+                [o[0] * 4.0 + 3.5, o[1] * 3.0 + 3.0, 8.0],
+                [g.point(0.3)[0], g.point(0.3)[1], -1.0],
+            );
+            let want = brute(&positions, &only, &ray);
+            let got = accel.intersect(&ray);
+            assert_eq!(accel.occluded(&ray), want.is_some());
+            let (Some(h), Some((t, tri))) = (got, want) else {
+                assert_eq!(got.is_some(), want.is_some());
+                continue;
+            };
+            hits += 1;
+            let ([a, b, c], (grid, cell, nu, nv)) = triangles[tri as usize];
+            assert_eq!((h.t, h.geometry, h.primitive), (t, 1, grid));
+            // The grid's (u, v) is the hit point's place: `(s, t)` across its quad, whose
+            // first triangle's corners are (0, 0), (1, 0), (1, 1), the second's (0, 0),
+            // (1, 1), (0, 1); there it is where the ray is at `t`.
+            let s = h.u * nu as f32 - (cell % nu) as f32;
+            let r = h.v * nv as f32 - (cell / nu) as f32;
+            let [a, b, c] = [a, b, c].map(|i| positions[i as usize]);
+            let p: [f32; 3] = std::array::from_fn(|k| {
+                if tri % 2 == 0 {
+                    a[k] + s * (b[k] - a[k]) + r * (c[k] - b[k])
+                } else {
+                    a[k] + r * (c[k] - a[k]) + s * (b[k] - c[k])
+                }
+            });
+            let at: [f32; 3] = std::array::from_fn(|k| ray.org[k] + t * ray.dir[k]);
+            for k in 0..3 {
+                assert!((p[k] - at[k]).abs() < 1e-3, "{p:?} {at:?}");
+            }
+        }
+        assert!(hits > 1000, "{hits}");
     }
 
     #[test]

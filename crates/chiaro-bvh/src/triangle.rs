@@ -120,86 +120,109 @@ impl TriangleRay {
     /// The nearest hit among a packet's triangles between `tnear` and `tfar`, and its lane.
     #[inline(always)]
     pub fn hit4(&self, p: &Packet, tnear: f32, tfar: f32) -> Option<(usize, TriangleHit)> {
+        let [a, b, c] = &p.v;
+        nearest(
+            [self.sheared(a), self.sheared(b), self.sheared(c)],
+            tnear,
+            tfar,
+        )
+    }
+
+    /// The points `x`, `y`, `z` (by axis, `N` of them) in the ray's space: sheared `x` and
+    /// `y`, scaled `z`.
+    #[inline(always)]
+    pub fn sheared<const N: usize>(&self, p: &[[f32; N]; 3]) -> [[f32; N]; 3] {
         let [kx, ky, kz] = self.k;
         let [sx, sy, sz] = self.shear;
         let o = self.org;
-        // Per vertex, the sheared x, y and scaled z of each lane (plain loops: closures
-        // here were left as calls).
-        let mut sh = [[[0.0f32; 4]; 3]; 3];
-        for (vertex, out) in sh.iter_mut().enumerate() {
-            let (x, y, z) = (&p.v[vertex][kx], &p.v[vertex][ky], &p.v[vertex][kz]);
-            for i in 0..4 {
-                let z = z[i] - o[kz];
-                out[0][i] = (x[i] - o[kx]) - sx * z;
-                out[1][i] = (y[i] - o[ky]) - sy * z;
-                out[2][i] = sz * z;
-            }
+        let mut out = [[0.0f32; N]; 3];
+        for i in 0..N {
+            let z = p[kz][i] - o[kz];
+            out[0][i] = (p[kx][i] - o[kx]) - sx * z;
+            out[1][i] = (p[ky][i] - o[ky]) - sy * z;
+            out[2][i] = sz * z;
         }
-        let [[ax, ay, az], [bx, by, bz], [cx, cy, cz]] = sh;
-        let mut u: [f32; 4] = std::array::from_fn(|i| cx[i] * by[i] - cy[i] * bx[i]);
-        let mut v: [f32; 4] = std::array::from_fn(|i| ax[i] * cy[i] - ay[i] * cx[i]);
-        let mut w: [f32; 4] = std::array::from_fn(|i| bx[i] * ay[i] - by[i] * ax[i]);
-        let zero = (0..4).fold(false, |z, i| {
-            z | (u[i] == 0.0) | (v[i] == 0.0) | (w[i] == 0.0)
-        });
-        if zero {
-            let d = |p: f32, q: f32, r: f32, s: f32| {
-                (f64::from(p) * f64::from(q) - f64::from(r) * f64::from(s)) as f32
-            };
-            for i in 0..4 {
-                if u[i] == 0.0 || v[i] == 0.0 || w[i] == 0.0 {
-                    u[i] = d(cx[i], by[i], cy[i], bx[i]);
-                    v[i] = d(ax[i], cy[i], ay[i], cx[i]);
-                    w[i] = d(bx[i], ay[i], by[i], ax[i]);
-                }
-            }
-        }
-        // Which lanes hit within the range, in the four lanes at once (branch-free, so the
-        // compiler makes it vector instructions): most packets a ray tests it misses, and
-        // a lane at a time that took a branch per comparison.
-        let det: [f32; 4] = std::array::from_fn(|i| u[i] + v[i] + w[i]);
-        let t: [f32; 4] = std::array::from_fn(|i| u[i] * az[i] + v[i] * bz[i] + w[i] * cz[i]);
-        let met: [bool; 4] = std::array::from_fn(|i| {
-            let outside = ((u[i] < 0.0) | (v[i] < 0.0) | (w[i] < 0.0))
-                & ((u[i] > 0.0) | (v[i] > 0.0) | (w[i] > 0.0));
-            let (t_signed, det_abs) = if det[i] < 0.0 {
-                (-t[i], -det[i])
-            } else {
-                (t[i], det[i])
-            };
-            !outside
-                & (det[i] != 0.0)
-                & (t_signed >= tnear * det_abs)
-                & (t_signed <= tfar * det_abs)
-        });
-        if !met.iter().any(|m| *m) {
-            return None;
-        }
-        let mut best: Option<(usize, f32, f32)> = None;
-        for i in (0..4).filter(|i| met[*i]) {
-            let (t_signed, det_abs) = if det[i] < 0.0 {
-                (-t[i], -det[i])
-            } else {
-                (t[i], det[i])
-            };
-            if best.is_some_and(|(_, t, _)| t_signed > t * det_abs) {
-                continue;
-            }
-            // As the single test divides: the same bits from both.
-            best = Some((i, t[i] * (1.0 / det[i]), det[i]));
-        }
-        best.map(|(i, t, det)| {
-            let inv = 1.0 / det;
-            (
-                i,
-                TriangleHit {
-                    t,
-                    u: v[i] * inv,
-                    v: w[i] * inv,
-                },
-            )
-        })
+        out
     }
+}
+
+/// The nearest hit between `tnear` and `tfar` among `N` triangles in the ray's space (per
+/// vertex, the sheared x, y and scaled z of each lane), and its lane: the edge functions
+/// of the watertight test, those exactly zero recomputed in double precision.
+#[inline(always)]
+pub(crate) fn nearest<const N: usize>(
+    sh: [[[f32; N]; 3]; 3],
+    tnear: f32,
+    tfar: f32,
+) -> Option<(usize, TriangleHit)> {
+    let [[ax, ay, az], [bx, by, bz], [cx, cy, cz]] = sh;
+    // Plain loops, not `from_fn`, whose closures the compiler left as calls at eight lanes.
+    let (mut u, mut v, mut w) = ([0.0f32; N], [0.0f32; N], [0.0f32; N]);
+    let mut zero = false;
+    for i in 0..N {
+        u[i] = cx[i] * by[i] - cy[i] * bx[i];
+        v[i] = ax[i] * cy[i] - ay[i] * cx[i];
+        w[i] = bx[i] * ay[i] - by[i] * ax[i];
+        zero |= (u[i] == 0.0) | (v[i] == 0.0) | (w[i] == 0.0);
+    }
+    if zero {
+        let d = |p: f32, q: f32, r: f32, s: f32| {
+            (f64::from(p) * f64::from(q) - f64::from(r) * f64::from(s)) as f32
+        };
+        for i in 0..N {
+            if u[i] == 0.0 || v[i] == 0.0 || w[i] == 0.0 {
+                u[i] = d(cx[i], by[i], cy[i], bx[i]);
+                v[i] = d(ax[i], cy[i], ay[i], cx[i]);
+                w[i] = d(bx[i], ay[i], by[i], ax[i]);
+            }
+        }
+    }
+    // Which lanes hit within the range, in all lanes at once (branch-free, so the compiler
+    // makes it vector instructions): most triangles a ray tests it misses, and a lane at a
+    // time that took a branch per comparison.
+    let (mut det, mut t, mut met) = ([0.0f32; N], [0.0f32; N], [false; N]);
+    for i in 0..N {
+        det[i] = u[i] + v[i] + w[i];
+        t[i] = u[i] * az[i] + v[i] * bz[i] + w[i] * cz[i];
+        let outside = ((u[i] < 0.0) | (v[i] < 0.0) | (w[i] < 0.0))
+            & ((u[i] > 0.0) | (v[i] > 0.0) | (w[i] > 0.0));
+        let (t_signed, det_abs) = if det[i] < 0.0 {
+            (-t[i], -det[i])
+        } else {
+            (t[i], det[i])
+        };
+        met[i] = !outside
+            & (det[i] != 0.0)
+            & (t_signed >= tnear * det_abs)
+            & (t_signed <= tfar * det_abs);
+    }
+    if !met.iter().any(|m| *m) {
+        return None;
+    }
+    let mut best: Option<(usize, f32, f32)> = None;
+    for i in (0..N).filter(|i| met[*i]) {
+        let (t_signed, det_abs) = if det[i] < 0.0 {
+            (-t[i], -det[i])
+        } else {
+            (t[i], det[i])
+        };
+        if best.is_some_and(|(_, t, _)| t_signed > t * det_abs) {
+            continue;
+        }
+        // As the single test divides: the same bits from both.
+        best = Some((i, t[i] * (1.0 / det[i]), det[i]));
+    }
+    best.map(|(i, t, det)| {
+        let inv = 1.0 / det;
+        (
+            i,
+            TriangleHit {
+                t,
+                u: v[i] * inv,
+                v: w[i] * inv,
+            },
+        )
+    })
 }
 
 #[cfg(test)]

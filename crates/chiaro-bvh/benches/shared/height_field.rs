@@ -7,8 +7,8 @@
 
 use chiaro_bvh::{Accel, Geometry, Ray, Scene};
 
-pub fn height_field() -> Geometry {
-    let (nu, nv) = (1000u32, 500u32);
+/// The height field's points, `u` (x) running fastest.
+fn points((nu, nv): (u32, u32)) -> Vec<[f32; 3]> {
     let mut positions = Vec::with_capacity(((nu + 1) * (nv + 1)) as usize);
     for j in 0..=nv {
         for i in 0..=nu {
@@ -17,6 +17,15 @@ pub fn height_field() -> Geometry {
             positions.push([x, y, 0.2 * (x * 3.0).sin() * (y * 4.0).cos()]);
         }
     }
+    positions
+}
+
+/// The quads across and down.
+const SIZE: (u32, u32) = (1000, 500);
+
+/// The height field as the C program gives it to Embree: triangles.
+pub fn height_field() -> Geometry {
+    let (nu, nv) = SIZE;
     let mut triangles = Vec::with_capacity((2 * nu * nv) as usize);
     for j in 0..nv {
         for i in 0..nu {
@@ -27,15 +36,24 @@ pub fn height_field() -> Geometry {
         }
     }
     Geometry::Triangles {
-        positions,
+        positions: points(SIZE),
         triangles,
     }
 }
 
-/// The height field committed (on the calling thread pool).
-pub fn commit() -> Accel {
+/// The same triangles as one grid of quads, as the renderer gives its diced grids.
+pub fn height_grid() -> Geometry {
+    let (nu, nv) = SIZE;
+    Geometry::Grids {
+        positions: points(SIZE),
+        grids: vec![chiaro_bvh::Grid { first: 0, nu, nv }],
+    }
+}
+
+/// The height field committed (on the calling thread pool), as triangles or as a grid.
+pub fn commit_as(grid: bool) -> Accel {
     let mut scene = Scene::new();
-    scene.attach(height_field());
+    scene.attach(if grid { height_grid() } else { height_field() });
     scene.commit()
 }
 

@@ -21,7 +21,7 @@ pub(crate) use trace::Tracer;
 use std::sync::atomic::AtomicUsize;
 use std::sync::Arc;
 
-use chiaro_bvh::{Accel, Geometry, Scene};
+use chiaro_bvh::{Accel, Geometry, Grid, Scene};
 use chiaro_geom::Piece;
 use chiaro_math::{Matrix4, Point3};
 use chiaro_vm::Report;
@@ -66,11 +66,10 @@ struct RayGrid {
     step: (f32, f32),
 }
 
-/// A primitive as rays see it: its grids, and the first triangle of each in its tree.
+/// A primitive as rays see it: its grids, by their places in its geometry in the tree.
 struct RayObject {
     prim: usize,
     grids: Vec<RayGrid>,
-    first: Vec<u32>,
 }
 
 /// A primitive's grids with their points in the trees' space, by the primitive's place.
@@ -458,20 +457,6 @@ fn fit(piece: Piece, (nu, nv): (usize, usize), grid_size: usize) -> Vec<(Piece, 
     out
 }
 
-/// One grid's triangles: two a micropolygon, `(i, j)`'s at `2 (j nu + i)` and the next.
-fn triangles(nu: usize, nv: usize) -> Vec<[u32; 3]> {
-    let mut out = Vec::with_capacity(2 * nu * nv);
-    let row = nu as u32 + 1;
-    for j in 0..nv as u32 {
-        for i in 0..nu as u32 {
-            let k = j * row + i;
-            out.push([k, k + 1, k + row + 1]);
-            out.push([k, k + row + 1, k + row]);
-        }
-    }
-    out
-}
-
 /// The space the trees are built in, as matrices from camera space and back: world space,
 /// where a scene's floors and walls usually run along the axes. A floor tilted in camera
 /// space has a box as deep as the scene, which every ray of `rays_hd` entered to test the
@@ -631,13 +616,13 @@ pub(crate) fn passes_light(prim: &Primitive<'_>) -> Option<[f32; 3]> {
 }
 
 impl RayObject {
-    /// Primitives' grids, each primitive one set of triangles, and the tree of them all.
+    /// Primitives' grids, each primitive one geometry, and the tree of them all.
     fn build_all(diced: Vec<Gridded>) -> (Vec<RayObject>, Accel) {
         let mut scene = Scene::new();
         let objects = diced
             .into_iter()
             .map(|gridded| {
-                let (object, geometry) = RayObject::triangles(gridded);
+                let (object, geometry) = RayObject::geometry(gridded);
                 scene.attach(geometry);
                 object
             })
@@ -645,34 +630,25 @@ impl RayObject {
         (objects, scene.commit())
     }
 
-    /// One primitive's grids as one set of triangles.
-    fn triangles((prim, diced): Gridded) -> (RayObject, Geometry) {
+    /// One primitive's grids as one geometry of grids (`chiaro_bvh::Grid`).
+    fn geometry((prim, diced): Gridded) -> (RayObject, Geometry) {
         let mut positions = Vec::new();
-        let mut all = Vec::new();
+        let mut shapes = Vec::with_capacity(diced.len());
         let mut grids = Vec::with_capacity(diced.len());
-        let mut first = Vec::with_capacity(diced.len());
         for (grid, points) in diced {
-            let base = positions.len() as u32;
-            first.push(all.len() as u32);
-            all.extend(
-                triangles(grid.nu, grid.nv)
-                    .into_iter()
-                    .map(|t| t.map(|k| k + base)),
-            );
+            shapes.push(Grid {
+                first: positions.len() as u32,
+                nu: grid.nu as u32,
+                nv: grid.nv as u32,
+            });
             positions.extend(points);
             grids.push(grid);
         }
-        let geometry = Geometry::Triangles {
+        let geometry = Geometry::Grids {
             positions,
-            triangles: all,
+            grids: shapes,
         };
-        (RayObject { prim, grids, first }, geometry)
-    }
-
-    /// The grid holding triangle `t` of the object, and the triangle's place in it.
-    fn grid(&self, t: u32) -> (&RayGrid, u32) {
-        let g = self.first.partition_point(|f| *f <= t) - 1;
-        (&self.grids[g], t - self.first[g])
+        (RayObject { prim, grids }, geometry)
     }
 }
 
@@ -744,12 +720,6 @@ mod tests {
         ]);
         assert!(!affine(&trapezoid), "flat, but its parameters bend");
         assert!(!affine(&unit_disk()));
-    }
-
-    #[test]
-    fn a_grid_has_two_triangles_a_micropolygon_sharing_its_points() {
-        let t = triangles(2, 1);
-        assert_eq!(t, vec![[0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4]]);
     }
 
     #[test]

@@ -116,20 +116,11 @@ impl RayScene {
     /// only that corner is diced, the region's size is its steps `du` and `dv`).
     fn around(&self, hit: &Hit) -> (Region<'_>, usize, usize) {
         let object = self.object(hit);
-        let (grid, triangle) = object.grid(hit.primitive);
-        let cell = triangle as usize / 2;
-        let (i, j) = ((cell % grid.nu) as f32, (cell / grid.nu) as f32);
-        // Where the hit is in its micropolygon: the first triangle has corners (0, 0),
-        // (1, 0), (1, 1), the second (0, 0), (1, 1), (0, 1) (`triangles`).
-        let (s, t) = if triangle.is_multiple_of(2) {
-            (hit.u + hit.v, hit.v)
-        } else {
-            (hit.u, hit.u + hit.v)
-        };
+        let grid = &object.grids[hit.primitive as usize];
         let p = &grid.piece;
         let (u, v) = (
-            p.u[0] + (i + s) / grid.nu as f32 * (p.u[1] - p.u[0]),
-            p.v[0] + (j + t) / grid.nv as f32 * (p.v[1] - p.v[0]),
+            p.u[0] + hit.u * (p.u[1] - p.u[0]),
+            p.v[0] + hit.v * (p.v[1] - p.v[0]),
         );
         // The micropolygon reaches on from the hit, or back where the surface ends.
         let span = |x: f32, step: f32| {

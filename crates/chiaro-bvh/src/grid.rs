@@ -1,0 +1,222 @@
+//! Grids of quads, as a renderer dices them (Embree's grid geometry): each grid kept as its
+//! points, in blocks of 2 × 2 quads, a block one primitive of the tree. A block's nine
+//! points stand for eight triangles, which the test meets in one pass of eight lanes: a
+//! third of the memory of the same triangles in packets (each of which holds its three
+//! points), and half the leaves a ray tests. A hit is told by the grid and where it lies
+//! across it, from 0 to 1 along each direction, as Embree tells it.
+
+use crate::bounds::Bounds;
+use crate::triangle::{nearest, TriangleHit, TriangleRay};
+
+/// A grid among a geometry's points: `(nu + 1) × (nv + 1)` of them from `first` on, `u`
+/// running fastest. Quad `(i, j)` has the points `k = first + j (nu + 1) + i`, `k + 1`,
+/// `k + nu + 2` and `k + nu + 1`, and is met as the triangles `(k, k + 1, k + nu + 2)`
+/// and `(k, k + nu + 2, k + nu + 1)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Grid {
+    pub first: u32,
+    pub nu: u32,
+    pub nv: u32,
+}
+
+/// Up to 2 × 2 quads of a grid: its 3 × 3 points by axis, row by row (a block at a grid's
+/// last column or row repeats its last points: quads of no area, which no ray meets), the
+/// grid among all of the scene's, and the place of its first quad, `j nu + i`. Two cache
+/// lines.
+#[derive(Clone, Debug)]
+#[repr(C, align(64))]
+pub(crate) struct Block {
+    pub v: [[f32; 9]; 3],
+    pub grid: u32,
+    pub cell: u32,
+}
+
+/// A grid as the scene keeps it: the geometry it came with, its place in that
+/// geometry's list, and its size.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Shape {
+    pub geometry: u32,
+    pub index: u32,
+    pub nu: u32,
+    pub nv: u32,
+}
+
+/// Per lane, the block's points that make the triangle's three corners: quad `q` (of the
+/// four, row by row) is lanes `2q` and `2q + 1`, its first point `k`, its triangles
+/// `(k, k + 1, k + 4)` and `(k, k + 4, k + 3)` in the block's rows of three.
+const CORNERS: [[usize; 8]; 3] = [
+    [0, 0, 1, 1, 3, 3, 4, 4],
+    [1, 4, 2, 5, 4, 7, 5, 8],
+    [4, 3, 5, 4, 7, 6, 8, 7],
+];
+
+impl Block {
+    /// The blocks of a grid of `points`, as grid number `grid` of the scene's; none when a
+    /// point lies outside the list.
+    pub fn of(points: &[[f32; 3]], g: Grid, grid: u32) -> Option<Vec<Block>> {
+        let (nu, nv) = (g.nu as usize, g.nv as usize);
+        let last = g.first as usize + (nu + 1) * (nv + 1);
+        if nu == 0 || nv == 0 || last > points.len() {
+            return None;
+        }
+        let at = |i: usize, j: usize| points[g.first as usize + j * (nu + 1) + i];
+        let mut out = Vec::with_capacity(nu.div_ceil(2) * nv.div_ceil(2));
+        for j in (0..nv).step_by(2) {
+            for i in (0..nu).step_by(2) {
+                let mut v = [[0.0; 9]; 3];
+                for r in 0..3 {
+                    for c in 0..3 {
+                        let p = at((i + c).min(nu), (j + r).min(nv));
+                        for k in 0..3 {
+                            v[k][3 * r + c] = p[k];
+                        }
+                    }
+                }
+                out.push(Block {
+                    v,
+                    grid,
+                    cell: (j * nu + i) as u32,
+                });
+            }
+        }
+        Some(out)
+    }
+
+    pub fn bounds(&self) -> Bounds {
+        Bounds {
+            min: std::array::from_fn(|k| self.v[k].iter().copied().fold(f32::INFINITY, f32::min)),
+            max: std::array::from_fn(|k| {
+                self.v[k].iter().copied().fold(f32::NEG_INFINITY, f32::max)
+            }),
+        }
+    }
+
+    /// The nearest of the block's triangles the ray meets between `tnear` and `tfar`: its
+    /// lane and the barycentrics there.
+    #[inline(always)]
+    pub fn hit(&self, ray: &TriangleRay, tnear: f32, tfar: f32) -> Option<(usize, TriangleHit)> {
+        let sh = ray.sheared(&self.v);
+        // Plain loops over constant indices, which the compiler makes shuffles of the
+        // points it holds (`from_fn` here was left as calls).
+        let mut corners = [[[0.0f32; 8]; 3]; 3];
+        for (c, corner) in corners.iter_mut().enumerate() {
+            for (k, axis) in corner.iter_mut().enumerate() {
+                for (i, x) in axis.iter_mut().enumerate() {
+                    *x = sh[k][CORNERS[c][i]];
+                }
+            }
+        }
+        nearest(corners, tnear, tfar)
+    }
+
+    /// Where lane `lane`'s hit lies across the grid of `shape`, from 0 to 1 along `u` and
+    /// `v`.
+    pub fn across(&self, shape: &Shape, lane: usize, h: &TriangleHit) -> (f32, f32) {
+        let q = lane / 2;
+        let i = self.cell % shape.nu + (q % 2) as u32;
+        let j = self.cell / shape.nu + (q / 2) as u32;
+        // Within the quad: the first triangle's corners are (0, 0), (1, 0), (1, 1), the
+        // second's (0, 0), (1, 1), (0, 1).
+        let (s, t) = if lane.is_multiple_of(2) {
+            (h.u + h.v, h.v)
+        } else {
+            (h.u, h.u + h.v)
+        };
+        (
+            ((i as f32 + s) / shape.nu as f32).clamp(0.0, 1.0),
+            ((j as f32 + t) / shape.nv as f32).clamp(0.0, 1.0),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bumpy grid of `nu × nv` quads over the unit square.
+    fn bumpy(nu: usize, nv: usize) -> Vec<[f32; 3]> {
+        let mut points = Vec::new();
+        for j in 0..=nv {
+            for i in 0..=nu {
+                let (x, y) = (i as f32 / nu as f32, j as f32 / nv as f32);
+                points.push([x, y, 0.1 * (7.0 * x).sin() * (5.0 * y).cos()]);
+            }
+        }
+        points
+    }
+
+    #[test]
+    fn a_grid_of_odd_size_is_blocks_covering_every_quad_once() {
+        let (nu, nv) = (5, 3);
+        let points = bumpy(nu, nv);
+        let g = Grid {
+            first: 0,
+            nu: nu as u32,
+            nv: nv as u32,
+        };
+        let blocks = Block::of(&points, g, 0).unwrap();
+        assert_eq!(blocks.len(), 3 * 2);
+        // Triangles of some area, by lane: those of the repeated points have none.
+        let area = |b: &Block, lane: usize| {
+            let p = |c: usize| -> [f32; 3] { std::array::from_fn(|k| b.v[k][CORNERS[c][lane]]) };
+            let (a, e, f) = (p(0), p(1), p(2));
+            let (x, y): ([f32; 3], [f32; 3]) = (
+                std::array::from_fn(|k| e[k] - a[k]),
+                std::array::from_fn(|k| f[k] - a[k]),
+            );
+            let n = [
+                x[1] * y[2] - x[2] * y[1],
+                x[2] * y[0] - x[0] * y[2],
+                x[0] * y[1] - x[1] * y[0],
+            ];
+            n[0] * n[0] + n[1] * n[1] + n[2] * n[2]
+        };
+        let triangles: usize = blocks
+            .iter()
+            .map(|b| (0..8).filter(|&lane| area(b, lane) > 0.0).count())
+            .sum();
+        assert_eq!(triangles, 2 * nu * nv);
+        assert!(
+            Block::of(&points[1..], g, 0).is_none(),
+            "a point out of the list"
+        );
+    }
+
+    #[test]
+    fn a_ray_meets_a_block_where_its_triangles_put_it() {
+        let (nu, nv) = (4, 4);
+        let points = bumpy(nu, nv);
+        let g = Grid {
+            first: 0,
+            nu: nu as u32,
+            nv: nv as u32,
+        };
+        let shape = Shape {
+            geometry: 0,
+            index: 0,
+            nu: nu as u32,
+            nv: nv as u32,
+        };
+        let blocks = Block::of(&points, g, 0).unwrap();
+        for n in 0..400 {
+            let (x, y) = (
+                0.1 + 0.8 * (n % 20) as f32 / 20.0 + 0.013,
+                0.1 + 0.8 * (n / 20) as f32 / 20.0 + 0.029,
+            );
+            let ray = TriangleRay::new([x, y, 2.0], [0.01, -0.02, -1.0]);
+            let met: Vec<(f32, f32, f32)> = blocks
+                .iter()
+                .filter_map(|b| {
+                    let (lane, h) = b.hit(&ray, 0.0, f32::INFINITY)?;
+                    let (u, v) = b.across(&shape, lane, &h);
+                    Some((h.t, u, v))
+                })
+                .collect();
+            assert_eq!(met.len(), 1, "{x} {y}: {met:?}");
+            let (t, u, v) = met[0];
+            // Straight down the surface is within the facets' straying of x and y.
+            let hit = [x + 0.01 * t, y - 0.02 * t];
+            assert!((u - hit[0]).abs() < 1e-5 && (v - hit[1]).abs() < 1e-5);
+        }
+    }
+}
