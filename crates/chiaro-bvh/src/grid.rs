@@ -92,12 +92,28 @@ impl Block {
     }
 
     /// The nearest of the block's triangles the ray meets between `tnear` and `tfar`: its
-    /// lane and the barycentrics there.
+    /// lane and the barycentrics there. `WIDE` where the caller was compiled for AVX2.
     #[inline(always)]
-    pub fn hit(&self, ray: &TriangleRay, tnear: f32, tfar: f32) -> Option<(usize, TriangleHit)> {
+    pub fn hit<const WIDE: bool>(
+        &self,
+        ray: &TriangleRay,
+        tnear: f32,
+        tfar: f32,
+    ) -> Option<(usize, TriangleHit)> {
+        #[cfg(target_arch = "x86_64")]
+        if WIDE {
+            // SAFETY: `WIDE` is set only in code compiled for AVX2, which runs only where
+            // the processor has it (`Accel::traverse`).
+            return nearest(unsafe { self.corners_avx2(ray) }, tnear, tfar);
+        }
+        nearest(self.corners(ray), tnear, tfar)
+    }
+
+    /// Per corner and axis, the eight triangles' points in the ray's space.
+    #[inline(always)]
+    fn corners(&self, ray: &TriangleRay) -> [[[f32; 8]; 3]; 3] {
         let sh = ray.sheared(&self.v);
-        // Plain loops over constant indices, which the compiler makes shuffles of the
-        // points it holds (`from_fn` here was left as calls).
+        // Plain loops over constant indices (`from_fn` here was left as calls).
         let mut corners = [[[0.0f32; 8]; 3]; 3];
         for (c, corner) in corners.iter_mut().enumerate() {
             for (k, axis) in corner.iter_mut().enumerate() {
@@ -106,7 +122,61 @@ impl Block {
                 }
             }
         }
-        nearest(corners, tnear, tfar)
+        corners
+    }
+
+    /// `corners` in AVX2: the first eight points of an axis in one vector, sheared as the
+    /// plain loop shears them (no fused products, so the same bits), and each corner's
+    /// lanes one permutation of it, the ninth point blended in where a lane takes it. The
+    /// compiler made the plain loop's gathers a scalar move each.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    unsafe fn corners_avx2(&self, ray: &TriangleRay) -> [[[f32; 8]; 3]; 3] {
+        use std::arch::x86_64::*;
+        let [kx, ky, kz] = ray.k;
+        let [sx, sy, sz] = ray.shear;
+        let o = ray.org;
+        // SAFETY: each axis holds nine floats; the first eight are loaded.
+        let row = |a: usize| unsafe { _mm256_loadu_ps(self.v[a].as_ptr()) };
+        let z = _mm256_sub_ps(row(kz), _mm256_set1_ps(o[kz]));
+        let z8 = self.v[kz][8] - o[kz];
+        let x = _mm256_sub_ps(
+            _mm256_sub_ps(row(kx), _mm256_set1_ps(o[kx])),
+            _mm256_mul_ps(_mm256_set1_ps(sx), z),
+        );
+        let y = _mm256_sub_ps(
+            _mm256_sub_ps(row(ky), _mm256_set1_ps(o[ky])),
+            _mm256_mul_ps(_mm256_set1_ps(sy), z),
+        );
+        let axes = [x, y, _mm256_mul_ps(_mm256_set1_ps(sz), z)];
+        let ninth = [
+            (self.v[kx][8] - o[kx]) - sx * z8,
+            (self.v[ky][8] - o[ky]) - sy * z8,
+            sz * z8,
+        ];
+        let index = |c: usize| {
+            let i = CORNERS[c].map(|i| (i % 8) as i32);
+            _mm256_setr_epi32(i[0], i[1], i[2], i[3], i[4], i[5], i[6], i[7])
+        };
+        let mut corners = [[[0.0f32; 8]; 3]; 3];
+        for (c, corner) in corners.iter_mut().enumerate() {
+            let at = index(c);
+            for (k, out) in corner.iter_mut().enumerate() {
+                let lanes = _mm256_permutevar8x32_ps(axes[k], at);
+                let nine = _mm256_set1_ps(ninth[k]);
+                // The lanes whose point is the ninth: the last of corner 1, the seventh of
+                // corner 2 (`CORNERS`).
+                let lanes = match c {
+                    1 => _mm256_blend_ps::<0b1000_0000>(lanes, nine),
+                    2 => _mm256_blend_ps::<0b0100_0000>(lanes, nine),
+                    _ => lanes,
+                };
+                // SAFETY: `out` holds eight floats.
+                unsafe { _mm256_storeu_ps(out.as_mut_ptr(), lanes) };
+            }
+        }
+        corners
     }
 
     /// Where lane `lane`'s hit lies across the grid of `shape`, from 0 to 1 along `u` and
@@ -207,12 +277,19 @@ mod tests {
             let met: Vec<(f32, f32, f32)> = blocks
                 .iter()
                 .filter_map(|b| {
-                    let (lane, h) = b.hit(&ray, 0.0, f32::INFINITY)?;
+                    let (lane, h) = b.hit::<false>(&ray, 0.0, f32::INFINITY)?;
                     let (u, v) = b.across(&shape, lane, &h);
                     Some((h.t, u, v))
                 })
                 .collect();
             assert_eq!(met.len(), 1, "{x} {y}: {met:?}");
+            #[cfg(target_arch = "x86_64")]
+            if chiaro_math::cpu::avx2() {
+                for b in &blocks {
+                    // SAFETY: the processor has AVX2.
+                    assert_eq!(unsafe { b.corners_avx2(&ray) }, b.corners(&ray));
+                }
+            }
             let (t, u, v) = met[0];
             // Straight down the surface is within the facets' straying of x and y.
             let hit = [x + 0.01 * t, y - 0.02 * t];

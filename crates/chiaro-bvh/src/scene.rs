@@ -382,7 +382,7 @@ impl Accel {
         let b = &self.blocks;
         if !b.list.is_empty() {
             let met = walk::<WIDE, _>(&b.tree, &boxes, &mut tfar, any, |i, reach| {
-                let (lane, h) = b.list[i as usize].hit(&tris, ray.tnear, reach)?;
+                let (lane, h) = b.list[i as usize].hit::<WIDE>(&tris, ray.tnear, reach)?;
                 Some(LeafHit {
                     h,
                     item: i,

@@ -9,9 +9,9 @@
 /// the shear taking the direction to +z.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct TriangleRay {
-    org: [f32; 3],
-    k: [usize; 3],
-    shear: [f32; 3],
+    pub org: [f32; 3],
+    pub k: [usize; 3],
+    pub shear: [f32; 3],
 }
 
 /// Where a ray meets a triangle: the distance and the barycentrics of the second and third
