@@ -55,6 +55,14 @@ const MEASURE_SMALL: usize = 3;
 /// points may span.
 const SMALL: f32 = 0.25;
 
+/// The grids a guessed rate may fill and still be split on unmeasured: a larger piece's
+/// share of its ancestor's rate can be far from its own, since a rate is the largest a
+/// piece's lines take. A strip of `rays_hd`'s sky sphere reaching to its pole had the
+/// rate of the sphere's waist and was split across `u` into strips a tenth of a pixel
+/// wide there: 37 000 grids of eight micropolygons, for 8 000 pixels. The pieces this
+/// large are few, and measuring them is cheap.
+const MEASURED_ABOVE: usize = 16;
+
 /// A piece waiting in the planner: how many eye-plane splits made it (culled past the
 /// limit), and how its rate is found.
 type Pending = (Piece, u32, Rate);
@@ -70,9 +78,10 @@ enum Rate {
     Share(usize, usize),
     /// Its share of the rate its nearest measured ancestor had, split on by it: measured
     /// for itself only where that share is more than one grid holds but no more than four
-    /// (a piece near the size of a few grids), so each branch of splits is measured about
-    /// once near its end rather than at every split. Measuring each piece that fits as
-    /// well gave ten thousand spheres a tenth fewer micropolygons, but cost more time
+    /// (a piece near the size of a few grids), or more than `MEASURED_ABOVE` grids hold,
+    /// so each branch of splits is measured about once near its end, and at each split of
+    /// its first few, rather than at every split. Measuring each piece that fits as well
+    /// gave ten thousand spheres a tenth fewer micropolygons, but cost more time
     /// measuring than those saved.
     Guess(usize, usize),
 }
@@ -345,6 +354,8 @@ impl<'a> Planner<'a> {
             let too_big = |(su, sv): (usize, usize)| {
                 (su + 1) * (sv + 1) > self.grid_size && (su > 1 || sv > 1)
             };
+            let many_grids =
+                |(su, sv): (usize, usize)| (su + 1) * (sv + 1) > MEASURED_ABOVE * self.grid_size;
             // The power of two nearest a measured rate (within √2 of it), not the one
             // above: rounding up would dice up to four times the points.
             let segments = |l: f32| {
@@ -353,7 +364,10 @@ impl<'a> Planner<'a> {
             };
             let ((su, sv), measured) = match rate {
                 Rate::Share(su, sv) => ((su, sv), None),
-                Rate::Guess(su, sv) if !too_big((su, sv)) || too_big((su / 2, sv / 2)) => {
+                Rate::Guess(su, sv)
+                    if !too_big((su, sv))
+                        || (too_big((su / 2, sv / 2)) && !many_grids((su, sv))) =>
+                {
                     ((su, sv), None)
                 }
                 Rate::Measure | Rate::Guess(..) => {

@@ -649,20 +649,48 @@ fn a_half_transparent_matte_object_lets_half_through_and_adds_nothing() {
     assert!(checked > 1200, "{checked}");
 }
 
-/// Renders a scene that asks for its statistics; returns the folder and how many
-/// micropolygons the statistics count.
-fn render_counting(scene: &str) -> (PathBuf, u64) {
+/// The count a line of the statistics gives, `name` first.
+fn statistic(stderr: &str, name: &str) -> u64 {
+    stderr
+        .lines()
+        .find_map(|l| l.trim().strip_prefix(name))
+        .and_then(|rest| rest.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no \"{name}\" in the statistics: {stderr}"))
+}
+
+/// Renders a scene that asks for its statistics; returns the folder and the statistics.
+fn render_with_statistics(scene: &str) -> (PathBuf, String) {
     let (out, _, stderr) = run(scene, scene);
     assert!(
         !stderr.contains("warning") && !stderr.contains("error"),
         "{scene}: {stderr}"
     );
-    let micropolygons = stderr
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("micropolygons"))
-        .and_then(|rest| rest.split_whitespace().next()?.parse().ok())
-        .unwrap_or_else(|| panic!("{scene}: no statistics in {stderr}"));
-    (out, micropolygons)
+    (out, stderr)
+}
+
+/// Renders a scene that asks for its statistics; returns the folder and how many
+/// micropolygons the statistics count.
+fn render_counting(scene: &str) -> (PathBuf, u64) {
+    let (out, stderr) = render_with_statistics(scene);
+    (out, statistic(&stderr, "micropolygons"))
+}
+
+/// A sky sphere round the camera, its pole in view: pieces reaching the pole are
+/// measured for themselves while they are large, not split at a share of the rate of the
+/// sphere's waist into slivers there (9 325 grids did before, for the same micropolygons);
+/// every pixel is wholly covered.
+#[test]
+fn a_sphere_seen_from_inside_is_diced_into_grids_of_its_own_rate_at_its_pole() {
+    let (out, stderr) = render_with_statistics("reyes/sky_pole");
+    let grids = statistic(&stderr, "grids");
+    let micropolygons = statistic(&stderr, "micropolygons");
+    assert!(grids < 3_000, "{grids} grids");
+    let Picture { w, h, px } = read_float_tiff(&out.join("sky_pole.tif"));
+    assert!(
+        micropolygons < 2 * (w * h) as u64,
+        "{micropolygons} micropolygons"
+    );
+    assert!(px.iter().all(|p| p[3] == 1.0), "a crack");
 }
 
 /// The same floor rippled by a displacement shader: its pieces spreading far beyond the
