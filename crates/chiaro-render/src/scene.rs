@@ -62,6 +62,10 @@ impl RendererServices for FrameServices<'_> {
             } else {
                 "specular".into()
             }])),
+            "label" => Some(Answer::Strings(vec![self
+                .tracer
+                .map_or("", |t| t.label)
+                .into()])),
             _ => None,
         }
     }

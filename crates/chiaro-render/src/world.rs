@@ -329,6 +329,7 @@ impl Renderer {
                     depth: 0,
                     max_depth: options.max_ray_depth,
                     leads: None,
+                    label: "",
                 }),
                 report: Report::new(),
             };
@@ -386,6 +387,7 @@ impl Renderer {
                 depth: 0,
                 max_depth: options.max_ray_depth,
                 leads: None,
+                label: "",
             };
             let points = tracer.camera_rays(&eye, samples, &channels, &mut services);
             shaded.fetch_add(points, Ordering::Relaxed);

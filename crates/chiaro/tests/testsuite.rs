@@ -963,18 +963,12 @@ fn on_wall(x: f32, y: f32) -> [f32; 2] {
     [10.0 * sx * tan, 10.0 * sy * tan]
 }
 
+/// `testsuite/rays/rayinfo`: a hit knows its ray's depth and the label of the call that
+/// cast it; a camera ray's label is empty.
 #[test]
-fn a_ray_hit_knows_its_depth_and_environment_traces_when_named_raytrace() {
+fn a_ray_hit_knows_its_depth_and_label_and_environment_traces_when_named_raytrace() {
     let (out, _, stderr) = run("rays/rayinfo", "rays/rayinfo");
-    assert_eq!(
-        stderr.matches("warning").count(),
-        1,
-        "one word on \"label\": {stderr}"
-    );
-    assert!(
-        stderr.contains("envmirror.sl:5: warning: environment() does not heed \"label\" yet"),
-        "{stderr}"
-    );
+    assert!(!stderr.contains("warning"), "{stderr}");
     let p = read_float_tiff(&out.join("rayinfo.tif"));
     let (mut mirrored, mut direct) = (0, 0);
     for (i, px) in p.px.iter().enumerate() {
@@ -982,7 +976,7 @@ fn a_ray_hit_knows_its_depth_and_environment_traces_when_named_raytrace() {
         // The mirror's top edge (z = 5, y = 0) is at the middle row; a row either side
         // holds both.
         if y >= 26 {
-            assert_eq!(px[..3], [1.0, 1.0, 0.0], "pixel {i} in the mirror");
+            assert_eq!(px[..3], [1.0, 1.0, 0.5], "pixel {i} in the mirror");
             mirrored += 1;
         } else if y <= 21 {
             assert_eq!(px[..3], [0.0, 0.0, 0.0], "pixel {i} seen directly");

@@ -12,8 +12,8 @@
 //! `"ray:origin"`, `"ray:direction"` (of unit length) and `"ray:length"` (to the hit,
 //! infinite where the ray met nothing), written for the `else` side too. The category
 //! `"samplepattern"` casts nothing: the body runs for every direction, with only its
-//! `"ray:"` values. Of the optional parameters, `"bias"`, `"maxdist"` and
-//! `"distribution"` are heeded; the others are said once.
+//! `"ray:"` values. Of the optional parameters, `"bias"`, `"maxdist"`, `"distribution"`
+//! and `"label"` (`rayinfo("label")` at the hits) are heeded; the others are said once.
 
 use std::sync::atomic::Ordering::Relaxed;
 
@@ -57,10 +57,11 @@ fn read<'a>(call: &mut RendererCall<'a>) -> (Vec<Option<(Source, usize)>>, Optio
         spread: Spread::Cosine,
     };
     let layouts: Vec<Layout> = call.args.iter().map(|(l, _)| *l).collect();
-    for (i, (name, value)) in optional(&call.args, &call.strings, 5)
+    for (i, param) in optional(&call.args, &call.strings, 5)
         .into_iter()
         .enumerate()
     {
+        let name = &param.name;
         if let Some((kind, var)) = name.split_once(':') {
             let layout = layouts[5 + 2 * i + 1];
             let source = source(kind, var, layout);
@@ -71,15 +72,14 @@ fn read<'a>(call: &mut RendererCall<'a>) -> (Vec<Option<(Source, usize)>>, Optio
             }
             outputs.push(source.map(|s| (s, layout.comps)));
         } else if name == "distribution" {
-            let text = call.strings.get(5 + 2 * i + 1).cloned().flatten();
-            match text.as_deref() {
+            match param.text.as_deref() {
                 Some("cosine") => options.spread = Spread::Cosine,
                 Some("uniform") => options.spread = Spread::Uniform,
                 other => call.said.push(format!(
                     "gather() knows the distributions \"cosine\" and \"uniform\", not {other:?}: the rays are spread as the cosine"
                 )),
             }
-        } else if !options.reach.heeds(&name, value) {
+        } else if !options.reach.heeds(&param) {
             call.said.push(format!(
                 "gather() does not heed \"{name}\" yet (its rays meet everything visible to rays)"
             ));
@@ -226,7 +226,8 @@ impl Tracer<'_> {
                 }
             }
         }
-        self.shade_gathered(&mut met, &outputs, &mut values, n, frame);
+        let labelled = options.reach.labelling(self);
+        labelled.shade_gathered(&mut met, &outputs, &mut values, n, frame);
         Gathered {
             rays,
             hit,

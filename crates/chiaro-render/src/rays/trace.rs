@@ -15,7 +15,8 @@
 //! shadows lies between the two points, 0 where something does (an any-hit ray, the first
 //! hit ends it). `environment("raytrace", R)` is `trace(P, R)`. Of the optional parameters
 //! (PRMan 11-13), `"bias"`, `"maxdist"`, `"samples"` and `"samplecone"` (`Blur`) are
-//! heeded; the others are said once.
+//! heeded, and `"label"`, which `rayinfo("label")` gives where the rays' hits are shaded;
+//! the others are said once.
 
 use std::sync::atomic::Ordering::Relaxed;
 
@@ -48,6 +49,9 @@ pub(crate) struct Tracer<'a> {
     /// hit): only the hits cast rays, their neighbours take the hit's colour, so a level
     /// of rays costs one ray a hit rather than four. `None` on the camera's grids.
     pub leads: Option<&'a [usize]>,
+    /// The `"label"` of the call that cast the ray whose hit is shaded, what
+    /// `rayinfo("label")` gives there: empty for camera rays and calls without one.
+    pub label: &'a str,
 }
 
 /// The most filtering surfaces a shadow ray passes through; behind more it is dark.
@@ -180,24 +184,38 @@ pub(super) fn batches(hits: &[Met<'_>], most: usize) -> Vec<std::ops::Range<usiz
     out
 }
 
+/// An optional parameter: its name, its value, and that as a string where it is one.
+pub(super) struct Param<'a> {
+    pub name: String,
+    pub value: Src<'a>,
+    pub text: Option<String>,
+}
+
 /// The optional parameters of a call from argument `first` on (`args` and `strings` as
-/// the call has them): each name and its value.
+/// the call has them).
 pub(super) fn optional<'a>(
     args: &[(Layout, Src<'a>)],
     strings: &[Option<String>],
     first: usize,
-) -> Vec<(String, Src<'a>)> {
+) -> Vec<Param<'a>> {
     (first..args.len())
         .step_by(2)
-        .filter_map(|i| Some((strings.get(i)?.clone()?, args.get(i + 1)?.1)))
+        .filter_map(|i| {
+            Some(Param {
+                name: strings.get(i)?.clone()?,
+                value: args.get(i + 1)?.1,
+                text: strings.get(i + 1).cloned().flatten(),
+            })
+        })
         .collect()
 }
 
 /// What a ray may meet, from a call's optional parameters: `"bias"` and `"maxdist"` (per
-/// point); the others are said not to be heeded yet.
+/// point), and its `"label"`; the others are said not to be heeded yet.
 pub(super) struct Reach<'a> {
     bias: Option<Src<'a>>,
     maxdist: Option<Src<'a>>,
+    label: String,
 }
 
 impl<'a> Reach<'a> {
@@ -205,12 +223,12 @@ impl<'a> Reach<'a> {
     fn of(call: &mut RendererCall<'a>, first: usize) -> (Reach<'a>, Blur<'a>) {
         let mut reach = Reach::new();
         let mut blur = Blur::default();
-        for (name, value) in optional(&call.args, &call.strings, first) {
-            match name.as_str() {
-                "samples" => blur.samples = Some(value),
-                "samplecone" => blur.cone = Some(value),
-                _ => {
-                    if !reach.heeds(&name, value) {
+        for param in optional(&call.args, &call.strings, first) {
+            match param.name.as_str() {
+                "samples" => blur.samples = Some(param.value),
+                "samplecone" => blur.cone = Some(param.value),
+                name => {
+                    if !reach.heeds(&param) {
                         call.said.push(format!(
                             "{}() does not heed \"{name}\" yet (its rays meet everything visible to them)",
                             call.function
@@ -226,17 +244,28 @@ impl<'a> Reach<'a> {
         Reach {
             bias: None,
             maxdist: None,
+            label: String::new(),
         }
     }
 
     /// Takes an optional parameter if it is one of these; whether it was.
-    pub(super) fn heeds(&mut self, name: &str, value: Src<'a>) -> bool {
-        match name {
-            "bias" => self.bias = Some(value),
-            "maxdist" => self.maxdist = Some(value),
+    pub(super) fn heeds(&mut self, param: &Param<'a>) -> bool {
+        match param.name.as_str() {
+            "bias" => self.bias = Some(param.value),
+            "maxdist" => self.maxdist = Some(param.value),
+            "label" => self.label = param.text.clone().unwrap_or_default(),
             _ => return false,
         }
         true
+    }
+
+    /// The tracer whose rays carry the call's label (none where it gives none: a label is
+    /// not handed down to the rays of the hits' own calls).
+    pub(super) fn labelling<'b>(&'b self, tracer: &Tracer<'b>) -> Tracer<'b> {
+        Tracer {
+            label: &self.label,
+            ..*tracer
+        }
     }
 
     /// The bias at `lane`, the attribute's where the call gives none.
@@ -395,11 +424,12 @@ impl<'a> Tracer<'a> {
                 });
             }
         }
+        let labelled = reach.labelling(self);
         for _ in 0..MOST_LAYERS {
             if onward.is_empty() {
                 break;
             }
-            onward = self.trace_layer(onward, (&mut out[..], plane, comps), frame);
+            onward = labelled.trace_layer(onward, (&mut out[..], plane, comps), frame);
         }
         if let Some(leads) = self.leads {
             for i in following {
