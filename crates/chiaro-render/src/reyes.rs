@@ -17,6 +17,7 @@ use crate::shine::shine;
 use crate::state::{Attributes, Interpolation, Light, Sides};
 use crate::stitch::{self, Snap};
 use crate::unseen::{Hides, Placed};
+use crate::visibility::HitMode;
 
 /// What a primitive brings to the hider besides its surface: the state it shades with.
 /// The faces of one mesh share it, so their small grids can shade together.
@@ -284,6 +285,10 @@ enum Stage<'a> {
     /// Displacement, surface and atmosphere, seen from there, and the variables to keep
     /// (the displays', or those a ray asks of its hit).
     Shaded(Eye<'a>, &'a [Channel]),
+    /// Displacement only, the primitive's `Cs` and `Os` taken as the colour and opacity
+    /// (a ray's hit in PRMan's `"primitive"` hit mode); the variables asked for are zeros,
+    /// no shader having made them.
+    Primitive(&'a [Channel]),
 }
 
 /// Where a grid is seen from.
@@ -458,15 +463,16 @@ impl Hider<'_> {
         &self,
         prim: &Primitive<'_>,
         (regions, side): (&[Region<'_>], usize),
-        origins: &[f32],
+        (origins, mode): (&[f32], HitMode),
         channels: Option<&[Channel]>,
         frame: &mut dyn RendererServices,
         report: &mut Report,
     ) -> Surfaced {
         let (d, layout) = blocks(regions, side);
-        let stage = match channels {
-            Some(c) => Stage::Shaded(Eye::Rays(origins), c),
-            None => Stage::Displaced,
+        let stage = match (channels, mode) {
+            (Some(c), HitMode::Shader) => Stage::Shaded(Eye::Rays(origins), c),
+            (Some(c), HitMode::Primitive) => Stage::Primitive(c),
+            (None, _) => Stage::Displaced,
         };
         let s = self.surfaced::<false>(prim, &d, layout, stage, frame, report);
         d.recycle();
@@ -616,6 +622,35 @@ impl Hider<'_> {
                     ci: Vec::new(),
                     oi: Vec::new(),
                     aov: Vec::new(),
+                };
+            }
+            Stage::Primitive(channels) => {
+                // A varying `Cs` or `Os` given with the primitive, else its attributes.
+                let given = |name: &str, attribute: Vec<f32>| match vars
+                    .iter()
+                    .find(|(v, comps, _)| *v == name && *comps == 3)
+                {
+                    Some((_, _, values)) => {
+                        buffers::give(attribute);
+                        buffers::copy(values)
+                    }
+                    None => attribute,
+                };
+                let (ci, oi) = (given("Cs", cs), given("Os", os));
+                let spent = [shading_normal, dpdu, dpdv, s, t];
+                spent
+                    .into_iter()
+                    .chain(vars.into_iter().map(|(_, _, values)| values))
+                    .chain([std::mem::take(&mut grid.du), std::mem::take(&mut grid.dv)])
+                    .for_each(buffers::give);
+                report.merge(std::mem::take(&mut lit.report));
+                let comps: usize = channels.iter().map(|c| c.comps).sum();
+                return Surfaced {
+                    p,
+                    ng,
+                    ci,
+                    oi,
+                    aov: vec![0.0; comps * n],
                 };
             }
             Stage::Shaded(eye, channels) => (eye, channels),

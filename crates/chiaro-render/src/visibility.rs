@@ -30,6 +30,30 @@ pub struct RayAttributes {
     /// the surface as modelled (0), which its shaders still displace where a ray's hit is
     /// shaded. On by default, where PRMan leaves it off: rays see what the camera sees.
     pub displacements: bool,
+    /// `Attribute "shade" "specularhitmode"`: what a reflection or refraction ray's hit on
+    /// this surface gives (PRMan's default, its shaders).
+    pub specular_hits: HitMode,
+}
+
+/// What a ray's hit gives (PRMan's hit modes): what the surface's shaders make of it, or
+/// (`"primitive"`) its `Cs` and `Os` as they are, no shader but its displacement run:
+/// cheaper, for surfaces whose reflections need no more.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HitMode {
+    Shader,
+    Primitive,
+}
+
+impl HitMode {
+    /// A mode by PRMan's name; `"default"` is none (the surface's own).
+    pub fn named(name: &str) -> Option<Option<HitMode>> {
+        match name {
+            "shader" => Some(Some(HitMode::Shader)),
+            "primitive" => Some(Some(HitMode::Primitive)),
+            "default" => Some(None),
+            _ => None,
+        }
+    }
 }
 
 impl Default for RayAttributes {
@@ -42,6 +66,7 @@ impl Default for RayAttributes {
             bias: 0.01,
             max_specular_depth: 2,
             displacements: true,
+            specular_hits: HitMode::Shader,
         }
     }
 }
@@ -66,6 +91,13 @@ fn flag(value: &Answer) -> Option<bool> {
     match value {
         Answer::Floats(f) => f.first().map(|x| *x != 0.0),
         Answer::Strings(_) => None,
+    }
+}
+
+fn text(value: &Answer) -> Option<&str> {
+    match value {
+        Answer::Strings(s) => s.first().map(String::as_str),
+        Answer::Floats(_) => None,
     }
 }
 
@@ -133,6 +165,29 @@ impl RayAttributes {
             },
             ("trace", "maxdiffusedepth" | "samplemotion") => Heeded::NotYet,
             ("trace", _) => Heeded::Unknown,
+            ("shade", "specularhitmode") => match text(value).map(HitMode::named) {
+                Some(Some(Some(mode))) => {
+                    self.specular_hits = mode;
+                    Heeded::Used
+                }
+                // PRMan's `"cache"` reads hits from a point cloud or brick map.
+                _ if text(value) == Some("cache") => Heeded::NotYet,
+                _ => Heeded::Unknown,
+            },
+            // Shadows take the surface's `Opacity` without running its shader, as
+            // `"primitive"` asks; the camera's hits run its shaders, as `"shader"` asks.
+            ("shade", "transmissionhitmode") => match text(value) {
+                Some("primitive") => Heeded::Used,
+                Some("shader") => Heeded::AsOs,
+                Some("cache") => Heeded::NotYet,
+                _ => Heeded::Unknown,
+            },
+            ("shade", "camerahitmode") => match text(value) {
+                Some("shader") => Heeded::Used,
+                Some("primitive" | "cache") => Heeded::NotYet,
+                _ => Heeded::Unknown,
+            },
+            ("shade", "diffusehitmode") => Heeded::NotYet,
             _ => Heeded::Elsewhere,
         }
     }
@@ -208,6 +263,8 @@ mod tests {
         );
         assert_eq!(a.bias, 0.5);
         assert_eq!(a.set("shade", "rate", &opaque), Heeded::Elsewhere);
+        assert_eq!(a.set("shade", "diffusehitmode", &opaque), Heeded::NotYet);
+        assert_eq!(a.set("shade", "specularhitmode", &opaque), Heeded::Unknown);
         assert_eq!(
             a,
             RayAttributes {
@@ -259,5 +316,23 @@ mod tests {
         assert_eq!(max_depth("trace", "maxdepth", &four), Some(4));
         assert_eq!(max_depth("render", "max_raylevel", &four), Some(4));
         assert_eq!(max_depth("render", "minshadowbias", &four), None);
+    }
+
+    #[test]
+    fn a_surface_says_what_reflections_of_it_give() {
+        let words = |w: &str| Answer::Strings(vec![w.into()]);
+        let mut a = RayAttributes::default();
+        assert_eq!(a.specular_hits, HitMode::Shader);
+        let primitive = words("primitive");
+        assert_eq!(a.set("shade", "specularhitmode", &primitive), Heeded::Used);
+        assert_eq!(a.specular_hits, HitMode::Primitive);
+        let cache = words("cache");
+        assert_eq!(a.set("shade", "specularhitmode", &cache), Heeded::NotYet);
+        assert_eq!(a.specular_hits, HitMode::Primitive, "unchanged");
+        let shader = words("shader");
+        assert_eq!(a.set("shade", "transmissionhitmode", &shader), Heeded::AsOs);
+        assert_eq!(a.set("shade", "camerahitmode", &primitive), Heeded::NotYet);
+        assert_eq!(HitMode::named("default"), Some(None));
+        assert_eq!(HitMode::named("mirror"), None);
     }
 }

@@ -330,6 +330,7 @@ impl Renderer {
                     max_depth: options.max_ray_depth,
                     leads: None,
                     label: "",
+                    hits: None,
                 }),
                 report: Report::new(),
             };
@@ -388,6 +389,7 @@ impl Renderer {
                 max_depth: options.max_ray_depth,
                 leads: None,
                 label: "",
+                hits: None,
             };
             let points = tracer.camera_rays(&eye, samples, &channels, &mut services);
             shaded.fetch_add(points, Ordering::Relaxed);

@@ -954,6 +954,32 @@ fn a_glass_slab_shifts_what_is_behind_it_as_snells_law_says() {
     assert!((refracted(0, 24)[0] - straight).abs() > 0.02);
 }
 
+/// PRMan's hit modes (`testsuite/rays/hitmode`): a reflection of a red surface under a
+/// green shader is red where the surface or the call says "primitive" (its `Cs`, no shader
+/// run) and green where the call says "shader"; what the camera sees is shaded.
+#[test]
+fn a_hit_gives_its_primitives_colour_or_its_shaders_as_the_hit_mode_says() {
+    let (out, _, stderr) = run("rays/hitmode", "rays/hitmode");
+    assert!(!stderr.contains("warning"), "{stderr}");
+    let (red, green) = ([1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0]);
+    for (picture, mirrored) in [
+        ("surface_says.tif", red),
+        ("call_says_shader.tif", green),
+        ("call_says_primitive.tif", red),
+    ] {
+        let p = read_float_tiff(&out.join(picture));
+        assert_eq!((p.w, p.h), (64, 48));
+        for (i, px) in p.px.iter().enumerate() {
+            // The mirror's top edge is at the middle row; a row either side holds both.
+            match i / p.w {
+                y if y >= 26 => assert_eq!(*px, mirrored, "{picture}: pixel {i} in the mirror"),
+                y if y <= 21 => assert_eq!(*px, green, "{picture}: pixel {i} seen directly"),
+                _ => {}
+            }
+        }
+    }
+}
+
 /// Where pixel (x, y)'s centre sees the wall of `testsuite/rays/shadow` (64 × 48, fov 40,
 /// the wall at z = 10).
 fn on_wall(x: f32, y: f32) -> [f32; 2] {

@@ -12,8 +12,10 @@
 //! `"ray:origin"`, `"ray:direction"` (of unit length) and `"ray:length"` (to the hit,
 //! infinite where the ray met nothing), written for the `else` side too. The category
 //! `"samplepattern"` casts nothing: the body runs for every direction, with only its
-//! `"ray:"` values. Of the optional parameters, `"bias"`, `"maxdist"`, `"distribution"`
-//! and `"label"` (`rayinfo("label")` at the hits) are heeded; the others are said once.
+//! `"ray:"` values. Of the optional parameters, `"bias"`, `"maxdist"`, `"distribution"`,
+//! `"label"` (`rayinfo("label")` at the hits) and `"hitmode"` (as `trace`'s; in the
+//! `"primitive"` mode `"surface:"` variables other than `Ci` and `Oi` are 0, no shader
+//! having made them) are heeded; the others are said once.
 
 use std::sync::atomic::Ordering::Relaxed;
 
@@ -21,7 +23,7 @@ use chiaro_bvh::Ray;
 use chiaro_vm::{GatherOutput, Gathered, Layout, RendererCall};
 
 use super::cone::{frame_around, in_cone, Spread};
-use super::trace::{batches, optional, visited, Met, Reach, BATCH};
+use super::trace::{batches, optional, unheeded, visited, Met, Reach, BATCH};
 use super::Tracer;
 use crate::aov::Channel;
 use crate::hammersley;
@@ -80,9 +82,7 @@ fn read<'a>(call: &mut RendererCall<'a>) -> (Vec<Option<(Source, usize)>>, Optio
                 )),
             }
         } else if !options.reach.heeds(&param) {
-            call.said.push(format!(
-                "gather() does not heed \"{name}\" yet (its rays meet everything visible to rays)"
-            ));
+            call.said.push(unheeded("gather", &param));
         }
     }
     (outputs, options)
@@ -226,8 +226,8 @@ impl Tracer<'_> {
                 }
             }
         }
-        let labelled = options.reach.labelling(self);
-        labelled.shade_gathered(&mut met, &outputs, &mut values, n, frame);
+        let casting = options.reach.casting(self);
+        casting.shade_gathered(&mut met, &outputs, &mut values, n, frame);
         Gathered {
             rays,
             hit,

@@ -15,8 +15,10 @@
 //! shadows lies between the two points, 0 where something does (an any-hit ray, the first
 //! hit ends it). `environment("raytrace", R)` is `trace(P, R)`. Of the optional parameters
 //! (PRMan 11-13), `"bias"`, `"maxdist"`, `"samples"` and `"samplecone"` (`Blur`) are
-//! heeded, and `"label"`, which `rayinfo("label")` gives where the rays' hits are shaded;
-//! the others are said once.
+//! heeded, `"label"`, which `rayinfo("label")` gives where the rays' hits are shaded, and
+//! `"hitmode"` (`"primitive"`: a hit gives its `Cs` and `Os`, no shader run; `"shader"`;
+//! `"default"`, what the surface met says, `Attribute "shade" "specularhitmode"`); the
+//! others are said once.
 
 use std::sync::atomic::Ordering::Relaxed;
 
@@ -31,6 +33,7 @@ use crate::aov::Channel;
 use crate::hammersley;
 use crate::reyes::{Hider, Primitive, Surfaced};
 use crate::scene::FrameServices;
+use crate::visibility::HitMode;
 
 /// What a shader's rays need of the frame.
 #[derive(Clone, Copy)]
@@ -52,6 +55,9 @@ pub(crate) struct Tracer<'a> {
     /// The `"label"` of the call that cast the ray whose hit is shaded, what
     /// `rayinfo("label")` gives there: empty for camera rays and calls without one.
     pub label: &'a str,
+    /// The `"hitmode"` of that call, where it gives one other than `"default"`: what its
+    /// rays' hits give, whatever the surfaces met say (`HitMode`).
+    pub hits: Option<HitMode>,
 }
 
 /// The most filtering surfaces a shadow ray passes through; behind more it is dark.
@@ -210,12 +216,25 @@ pub(super) fn optional<'a>(
         .collect()
 }
 
+/// What is said of an optional parameter `Reach` does not take.
+pub(super) fn unheeded(function: &str, param: &Param<'_>) -> String {
+    match (param.name.as_str(), &param.text) {
+        ("hitmode", text) => format!(
+            "{function}() knows the hit modes \"default\", \"shader\" and \"primitive\", not {text:?}: its hits give what the surfaces met say"
+        ),
+        (name, _) => format!(
+            "{function}() does not heed \"{name}\" yet (its rays meet everything visible to them)"
+        ),
+    }
+}
+
 /// What a ray may meet, from a call's optional parameters: `"bias"` and `"maxdist"` (per
-/// point), and its `"label"`; the others are said not to be heeded yet.
+/// point), its `"label"` and `"hitmode"`; the others are said not to be heeded yet.
 pub(super) struct Reach<'a> {
     bias: Option<Src<'a>>,
     maxdist: Option<Src<'a>>,
     label: String,
+    hits: Option<HitMode>,
 }
 
 impl<'a> Reach<'a> {
@@ -227,12 +246,9 @@ impl<'a> Reach<'a> {
             match param.name.as_str() {
                 "samples" => blur.samples = Some(param.value),
                 "samplecone" => blur.cone = Some(param.value),
-                name => {
+                _ => {
                     if !reach.heeds(&param) {
-                        call.said.push(format!(
-                            "{}() does not heed \"{name}\" yet (its rays meet everything visible to them)",
-                            call.function
-                        ));
+                        call.said.push(unheeded(call.function, &param));
                     }
                 }
             }
@@ -245,6 +261,7 @@ impl<'a> Reach<'a> {
             bias: None,
             maxdist: None,
             label: String::new(),
+            hits: None,
         }
     }
 
@@ -254,16 +271,21 @@ impl<'a> Reach<'a> {
             "bias" => self.bias = Some(param.value),
             "maxdist" => self.maxdist = Some(param.value),
             "label" => self.label = param.text.clone().unwrap_or_default(),
+            "hitmode" => match param.text.as_deref().and_then(HitMode::named) {
+                Some(mode) => self.hits = mode,
+                None => return false,
+            },
             _ => return false,
         }
         true
     }
 
-    /// The tracer whose rays carry the call's label (none where it gives none: a label is
-    /// not handed down to the rays of the hits' own calls).
-    pub(super) fn labelling<'b>(&'b self, tracer: &Tracer<'b>) -> Tracer<'b> {
+    /// The tracer whose rays carry the call's label and hit mode (none where it gives
+    /// none: neither is handed down to the rays of the hits' own calls).
+    pub(super) fn casting<'b>(&'b self, tracer: &Tracer<'b>) -> Tracer<'b> {
         Tracer {
             label: &self.label,
+            hits: self.hits,
             ..*tracer
         }
     }
@@ -424,12 +446,12 @@ impl<'a> Tracer<'a> {
                 });
             }
         }
-        let labelled = reach.labelling(self);
+        let casting = reach.casting(self);
         for _ in 0..MOST_LAYERS {
             if onward.is_empty() {
                 break;
             }
-            onward = labelled.trace_layer(onward, (&mut out[..], plane, comps), frame);
+            onward = casting.trace_layer(onward, (&mut out[..], plane, comps), frame);
         }
         if let Some(leads) = self.leads {
             for i in following {
@@ -700,6 +722,14 @@ impl<'a> Tracer<'a> {
             .enumerate()
             .flat_map(|(b, m)| std::iter::repeat_n(per * b + m.corner, per))
             .collect();
+        // Camera rays' hits are shaded (PRMan's `"camerahitmode"`, whose `"primitive"` is
+        // not heeded yet); reflections' as their call or the surface met says.
+        let mode = match depth {
+            0 => HitMode::Shader,
+            _ => self
+                .hits
+                .unwrap_or(self.prims[prim].attributes.rays.specular_hits),
+        };
         let mut deeper = Tracer {
             from: prim,
             ..*self
@@ -709,7 +739,7 @@ impl<'a> Tracer<'a> {
         let s = self.hider.shade_blocks(
             &self.prims[prim],
             (&regions, side),
-            &origins,
+            (&origins, mode),
             channels,
             &mut deeper,
             &mut report,
