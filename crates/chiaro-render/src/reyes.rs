@@ -608,35 +608,29 @@ impl Hider<'_> {
             }
         }
         let (eye, channels) = match stage {
-            Stage::Displaced => {
-                let spent = [shading_normal, dpdu, dpdv, s, t, cs, os];
-                spent
-                    .into_iter()
-                    .chain(vars.into_iter().map(|(_, _, values)| values))
-                    .chain([std::mem::take(&mut grid.du), std::mem::take(&mut grid.dv)])
-                    .for_each(buffers::give);
-                report.merge(std::mem::take(&mut lit.report));
-                return Surfaced {
-                    p,
-                    ng,
-                    ci: Vec::new(),
-                    oi: Vec::new(),
-                    aov: Vec::new(),
-                };
-            }
-            Stage::Primitive(channels) => {
-                // A varying `Cs` or `Os` given with the primitive, else its attributes.
-                let given = |name: &str, attribute: Vec<f32>| match vars
-                    .iter()
-                    .find(|(v, comps, _)| *v == name && *comps == 3)
-                {
-                    Some((_, _, values)) => {
-                        buffers::give(attribute);
-                        buffers::copy(values)
+            Stage::Displaced | Stage::Primitive(_) => {
+                let (ci, oi, aov) = match stage {
+                    Stage::Primitive(channels) => {
+                        // A varying `Cs` or `Os` given with the primitive, else its
+                        // attributes.
+                        let given = |name: &str, attribute: Vec<f32>| match vars
+                            .iter()
+                            .find(|(v, comps, _)| *v == name && *comps == 3)
+                        {
+                            Some((_, _, values)) => {
+                                buffers::give(attribute);
+                                buffers::copy(values)
+                            }
+                            None => attribute,
+                        };
+                        let comps: usize = channels.iter().map(|c| c.comps).sum();
+                        (given("Cs", cs), given("Os", os), vec![0.0; comps * n])
                     }
-                    None => attribute,
+                    _ => {
+                        [cs, os].into_iter().for_each(buffers::give);
+                        (Vec::new(), Vec::new(), Vec::new())
+                    }
                 };
-                let (ci, oi) = (given("Cs", cs), given("Os", os));
                 let spent = [shading_normal, dpdu, dpdv, s, t];
                 spent
                     .into_iter()
@@ -644,14 +638,7 @@ impl Hider<'_> {
                     .chain([std::mem::take(&mut grid.du), std::mem::take(&mut grid.dv)])
                     .for_each(buffers::give);
                 report.merge(std::mem::take(&mut lit.report));
-                let comps: usize = channels.iter().map(|c| c.comps).sum();
-                return Surfaced {
-                    p,
-                    ng,
-                    ci,
-                    oi,
-                    aov: vec![0.0; comps * n],
-                };
+                return Surfaced { p, ng, ci, oi, aov };
             }
             Stage::Shaded(eye, channels) => (eye, channels),
         };
