@@ -1,7 +1,7 @@
 //! The graphics-state requests (RI spec §4.2-4.3): camera options, transformations,
 //! coordinate systems and attributes, and the shaders bound to them.
 
-use crate::visibility::Heeded;
+use crate::visibility::{membership, Heeded};
 use chiaro_bytecode::ShaderType;
 use chiaro_geom::Basis;
 use chiaro_math::Matrix4;
@@ -300,6 +300,9 @@ impl Renderer {
                 }
                 ("identifier", "name", Answer::Strings(s)) if !s.is_empty() => {
                     a.name = Some(s[0].clone())
+                }
+                ("grouping", "membership", Answer::Strings(s)) if !s.is_empty() => {
+                    a.groups = membership(&a.groups, &s[0])
                 }
                 _ => {}
             }

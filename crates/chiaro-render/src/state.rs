@@ -83,6 +83,9 @@ pub struct Attributes {
     pub true_displacement: Option<bool>,
     /// `Attribute "identifier" "name"`.
     pub name: Option<String>,
+    /// `Attribute "grouping" "membership"`: the groups (PRMan's trace sets) whose rays,
+    /// cast with their names as `"subset"`, meet it.
+    pub groups: Vec<String>,
     /// Every `Attribute` by `"category:name"`, as `attribute()` asks for them.
     pub user: HashMap<String, Answer>,
     /// What rays see of it and how they leave it.
@@ -122,6 +125,7 @@ impl Default for Attributes {
             displacement_bound: (0.0, "object".into()),
             true_displacement: None,
             name: None,
+            groups: Vec::new(),
             user: HashMap::new(),
             rays: RayAttributes::default(),
             emits: None,

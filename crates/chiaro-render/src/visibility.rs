@@ -212,6 +212,21 @@ impl RayAttributes {
     }
 }
 
+/// The groups `Attribute "grouping" "membership" text` leaves a primitive in, from those it
+/// was in (PRMan's trace sets): names apart by commas or spaces; where the text starts
+/// with `+`, they are added to the groups it was in, else they are all it is in.
+pub fn membership(current: &[String], text: &str) -> Vec<String> {
+    let adding = text.trim_start().starts_with('+');
+    let mut groups = if adding { current.to_vec() } else { Vec::new() };
+    for name in text.split([',', ' ', '\t']) {
+        let name = name.trim().trim_start_matches('+');
+        if !name.is_empty() && !groups.iter().any(|g| g == name) {
+            groups.push(name.to_owned());
+        }
+    }
+    groups
+}
+
 /// PRMan's default `Option "trace" "maxdepth"`.
 pub const MAX_DEPTH: u32 = 10;
 
@@ -334,5 +349,17 @@ mod tests {
         assert_eq!(a.set("shade", "camerahitmode", &primitive), Heeded::NotYet);
         assert_eq!(HitMode::named("default"), Some(None));
         assert_eq!(HitMode::named("mirror"), None);
+    }
+
+    #[test]
+    fn a_membership_names_its_groups_or_adds_to_them() {
+        let was = vec!["walls".to_owned()];
+        assert_eq!(membership(&was, "mirrors, glass"), ["mirrors", "glass"]);
+        assert_eq!(membership(&was, "+mirrors,walls"), ["walls", "mirrors"]);
+        assert_eq!(
+            membership(&was, "+ glass +lamp"),
+            ["walls", "glass", "lamp"]
+        );
+        assert!(membership(&was, "").is_empty());
     }
 }

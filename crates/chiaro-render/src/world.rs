@@ -295,6 +295,16 @@ impl Renderer {
                     "shadows are traced (by transmission(), shadow(\"raytrace\") or `Attribute \"light\" \"shadows\" \"on\"`), but no primitive casts them, so nothing is in shadow: `Attribute \"visibility\" \"transmission\" \"opaque\"` (AIR: \"shadow\" 1) makes a primitive cast them",
                 );
             }
+            if !scene.sets.dropped.is_empty() {
+                ctx.warning(
+                    "REN0065",
+                    format!(
+                        "the frame's primitives are members of more than {} groups (`Attribute \"grouping\" \"membership\"`): rays cast into the subsets {} meet nothing",
+                        crate::rays::sets::MOST,
+                        scene.sets.dropped.join(", ")
+                    ),
+                );
+            }
             scene
         });
         drop(pieces);

@@ -980,6 +980,30 @@ fn a_hit_gives_its_primitives_colour_or_its_shaders_as_the_hit_mode_says() {
     }
 }
 
+/// PRMan's trace sets (`testsuite/rays/subset`): a mirror's rays cast into a subset of
+/// groups meet only their members, passing the others by; a subset no primitive is in
+/// meets nothing; a membership starting with "+" adds to the groups of the block around.
+#[test]
+fn rays_cast_into_a_subset_meet_only_its_groups_members() {
+    let (out, _, stderr) = run("rays/subset", "rays/subset");
+    assert!(!stderr.contains("warning"), "{stderr}");
+    let (red, green) = ([1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0]);
+    for (picture, mirrored) in [
+        ("none.tif", green),
+        ("far.tif", red),
+        ("both.tif", green),
+        ("nobody.tif", [0.0, 0.0, 0.0, 1.0]),
+        ("all.tif", red),
+    ] {
+        let p = read_float_tiff(&out.join(picture));
+        assert_eq!((p.w, p.h), (64, 48));
+        // Below the mirror's top edge (the middle row) and a row past it.
+        for (i, px) in p.px.iter().enumerate().skip(26 * p.w) {
+            assert_eq!(*px, mirrored, "{picture}: pixel {i} in the mirror");
+        }
+    }
+}
+
 /// Where pixel (x, y)'s centre sees the wall of `testsuite/rays/shadow` (64 × 48, fov 40,
 /// the wall at z = 10).
 fn on_wall(x: f32, y: f32) -> [f32; 2] {

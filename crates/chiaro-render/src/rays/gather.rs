@@ -13,7 +13,7 @@
 //! infinite where the ray met nothing), written for the `else` side too. The category
 //! `"samplepattern"` casts nothing: the body runs for every direction, with only its
 //! `"ray:"` values. Of the optional parameters, `"bias"`, `"maxdist"`, `"distribution"`,
-//! `"label"` (`rayinfo("label")` at the hits) and `"hitmode"` (as `trace`'s; in the
+//! `"label"` (`rayinfo("label")` at the hits), `"subset"` and `"hitmode"` (as `trace`'s; in the
 //! `"primitive"` mode `"surface:"` variables other than `Ci` and `Oi` are 0, no shader
 //! having made them) are heeded; the others are said once.
 
@@ -155,6 +155,7 @@ impl Tracer<'_> {
         let mut hit = vec![!traced; rays * n];
         let cast = traced && self.may_cast();
         let bias = self.prims[self.from].attributes.rays.bias;
+        let mask = options.reach.mask(self.scene, super::TRACE);
         let mut met = Vec::new();
         let mut count = 0;
         for &lane in &lanes {
@@ -185,7 +186,7 @@ impl Tracer<'_> {
                     dir,
                     tnear: options.reach.bias(lane, bias),
                     tfar: options.reach.far(lane),
-                    mask: super::TRACE,
+                    mask,
                 };
                 if let Some((m, t)) = self.scene.meet(&ray, slot, org) {
                     casts[slot].length = t;

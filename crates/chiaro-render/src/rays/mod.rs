@@ -12,10 +12,12 @@
 mod camera;
 mod cone;
 mod gather;
+pub(crate) mod sets;
 mod trace;
 mod volumes;
 
 pub(crate) use camera::Eye;
+pub(crate) use sets::TraceSets;
 pub(crate) use trace::Tracer;
 
 use std::sync::atomic::AtomicUsize;
@@ -187,6 +189,8 @@ pub(crate) struct RayScene {
     pub filtered: bool,
     /// By primitive, whether its hits are shaded a point each (`alone`).
     alone: Vec<bool>,
+    /// The groups rays may be cast into (`"subset"`).
+    pub sets: TraceSets,
 }
 
 /// Rays cast in a frame, counted once a call (not once a ray) by the calls that cast them.
@@ -552,24 +556,26 @@ impl RayScene {
         // One tree for all the primitives the same rays meet: a ray descends it once, where
         // a tree for each primitive took a descent from the root of each one whose box the
         // ray crossed (four a ray on `rays_hd`, a fifth of its time).
-        let mut masks: Vec<u32> = objects
-            .iter()
-            .map(|(p, _)| mask(&prims[*p], camera_rays))
-            .collect();
+        let sets = TraceSets::of(prims);
+        let full = |p: usize| {
+            let kinds = mask(&prims[p], camera_rays);
+            kinds | sets.bits(&prims[p], kinds)
+        };
+        let mut masks: Vec<u32> = objects.iter().map(|(p, _)| full(*p)).collect();
         masks.sort_unstable();
         masks.dedup();
-        let groups: Vec<Vec<Gridded>> = masks
+        let alike: Vec<Vec<Gridded>> = masks
             .iter()
             .map(|&m| {
                 let (of, rest): (Vec<Gridded>, Vec<Gridded>) = std::mem::take(&mut objects)
                     .into_iter()
-                    .partition(|(p, _)| mask(&prims[*p], camera_rays) == m);
+                    .partition(|(p, _)| full(*p) == m);
                 objects = rest;
                 of
             })
             .collect();
         let built: Vec<(Vec<RayObject>, Accel)> =
-            groups.into_par_iter().map(RayObject::build_all).collect();
+            alike.into_par_iter().map(RayObject::build_all).collect();
         let mut scene = Scene::new();
         let mut list = Vec::with_capacity(built.len());
         for ((group, accel), m) in built.into_iter().zip(masks) {
@@ -592,6 +598,7 @@ impl RayScene {
                 objects: list,
                 filtered,
                 alone: prims.iter().map(alone).collect(),
+                sets,
             },
             report,
             printed,

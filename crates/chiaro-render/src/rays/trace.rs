@@ -17,8 +17,9 @@
 //! (PRMan 11-13), `"bias"`, `"maxdist"`, `"samples"` and `"samplecone"` (`Blur`) are
 //! heeded, `"label"`, which `rayinfo("label")` gives where the rays' hits are shaded, and
 //! `"hitmode"` (`"primitive"`: a hit gives its `Cs` and `Os`, no shader run; `"shader"`;
-//! `"default"`, what the surface met says, `Attribute "shade" "specularhitmode"`); the
-//! others are said once.
+//! `"default"`, what the surface met says, `Attribute "shade" "specularhitmode"`) and
+//! `"subset"` (the rays meet only the members of the groups it names, `sets`); the others
+//! are said once.
 
 use std::sync::atomic::Ordering::Relaxed;
 
@@ -229,12 +230,14 @@ pub(super) fn unheeded(function: &str, param: &Param<'_>) -> String {
 }
 
 /// What a ray may meet, from a call's optional parameters: `"bias"` and `"maxdist"` (per
-/// point), its `"label"` and `"hitmode"`; the others are said not to be heeded yet.
+/// point), its `"label"`, `"hitmode"` and `"subset"`; the others are said not to be heeded
+/// yet.
 pub(super) struct Reach<'a> {
     bias: Option<Src<'a>>,
     maxdist: Option<Src<'a>>,
     label: String,
     hits: Option<HitMode>,
+    subset: Option<String>,
 }
 
 impl<'a> Reach<'a> {
@@ -262,6 +265,7 @@ impl<'a> Reach<'a> {
             maxdist: None,
             label: String::new(),
             hits: None,
+            subset: None,
         }
     }
 
@@ -271,6 +275,7 @@ impl<'a> Reach<'a> {
             "bias" => self.bias = Some(param.value),
             "maxdist" => self.maxdist = Some(param.value),
             "label" => self.label = param.text.clone().unwrap_or_default(),
+            "subset" if param.text.is_some() => self.subset = param.text.clone(),
             "hitmode" => match param.text.as_deref().and_then(HitMode::named) {
                 Some(mode) => self.hits = mode,
                 None => return false,
@@ -278,6 +283,15 @@ impl<'a> Reach<'a> {
             _ => return false,
         }
         true
+    }
+
+    /// The mask of the call's rays of `kind` (`TRACE` or `SHADOW`): into its `"subset"`
+    /// of the scene's groups, where it names one (an empty one names none).
+    pub(super) fn mask(&self, scene: &super::RayScene, kind: u32) -> u32 {
+        match self.subset.as_deref().map(str::trim) {
+            Some(subset) if !subset.is_empty() => scene.sets.subset(subset, kind),
+            _ => kind,
+        }
     }
 
     /// The tracer whose rays carry the call's label and hit mode (none where it gives
@@ -421,6 +435,7 @@ impl<'a> Tracer<'a> {
             None => (lanes, Vec::new()),
         };
         let mut onward = Vec::with_capacity(casting.len());
+        let mask = reach.mask(self.scene, super::TRACE);
         for &lane in &casting {
             let (org, d) = (from.get::<3>(lane), along.get::<3>(lane));
             let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
@@ -438,7 +453,7 @@ impl<'a> Tracer<'a> {
                         dir,
                         tnear: reach.bias(lane, rays.bias),
                         tfar: reach.far(lane),
-                        mask: super::TRACE,
+                        mask,
                     },
                     from: org,
                     share,
@@ -538,6 +553,7 @@ impl<'a> Tracer<'a> {
         let (plane, comps) = (layout.plane(n), layout.comps.min(3));
         let attribute = self.prims[self.from].attributes.rays.bias;
         let mut cast = 0;
+        let mask = reach.mask(self.scene, super::SHADOW);
         for &lane in &lanes {
             let (org, end) = (from.get::<3>(lane), to.get::<3>(lane));
             let dir = [end[0] - org[0], end[1] - org[1], end[2] - org[2]];
@@ -559,7 +575,7 @@ impl<'a> Tracer<'a> {
                         dir: spreading.direction(r),
                         tnear: bias / length,
                         tfar: (1.0 - bias / length).min(reach.far(lane) / length),
-                        mask: super::SHADOW,
+                        mask,
                     });
                     for k in 0..3 {
                         light[k] += share * through[k];
