@@ -467,11 +467,14 @@ fn fit(piece: Piece, (nu, nv): (usize, usize), grid_size: usize) -> Vec<(Piece, 
 /// floor's two triangles (a fifth of the triangles its rays tested); in world space the
 /// box is flat. Rays are moved there by the instance over each tree, along a direction
 /// moved with them, so their distances are the same. Camera space where the camera's
-/// transform has no inverse.
+/// transform has no inverse or is not affine (a `Perspective` before `WorldBegin`), which
+/// an instance cannot move rays by.
 fn tree_space(camera: &Camera) -> (Matrix4, Matrix4) {
-    match camera.camera_from_world.inverse() {
-        Some(world_from_camera) => (world_from_camera, camera.camera_from_world),
-        None => (Matrix4::IDENTITY, Matrix4::IDENTITY),
+    let m = camera.camera_from_world;
+    let affine = m.m.map(|row| row[3]) == [0.0, 0.0, 0.0, 1.0];
+    match m.inverse() {
+        Some(world_from_camera) if affine => (world_from_camera, m),
+        _ => (Matrix4::IDENTITY, Matrix4::IDENTITY),
     }
 }
 
@@ -704,6 +707,24 @@ mod tests {
             (area - 1.0).abs() < 1e-6,
             "the parts cover the piece: {area}"
         );
+    }
+
+    #[test]
+    fn trees_are_built_in_world_space_unless_the_camera_transform_is_projective() {
+        let options = crate::camera::CameraOptions::default();
+        let turned = Matrix4::rotate(-25.0, 1.0, 0.0, 0.0) * Matrix4::translate(0.0, -1.0, 14.0);
+        let (world_from_camera, camera_from_world) = tree_space(&options.camera(turned));
+        assert_eq!(camera_from_world, turned);
+        let back = world_from_camera * camera_from_world;
+        for i in 0..4 {
+            for j in 0..4 {
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((back.m[i][j] - want).abs() < 1e-9, "{back:?}");
+            }
+        }
+        let projective = Matrix4::perspective(60.0) * Matrix4::translate(0.0, 0.0, 5.0);
+        let (a, b) = tree_space(&options.camera(projective));
+        assert_eq!((a, b), (Matrix4::IDENTITY, Matrix4::IDENTITY));
     }
 
     #[test]
