@@ -337,19 +337,19 @@ impl Accel {
             // SAFETY: the processor has the features `traverse_avx2` is compiled for.
             return unsafe { self.traverse_avx2(ray, any) };
         }
-        self.walk_both::<false>(ray, any)
+        self.walk_all::<false>(ray, any)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn traverse_avx2(&self, ray: &Ray, any: bool) -> Option<Hit> {
-        self.walk_both::<true>(ray, any)
+        self.walk_all::<true>(ray, any)
     }
 
     /// The triangles' tree, the blocks' and the instances' beyond what those found; with
     /// `any`, the first hit found. `WIDE` only tells the two compiled copies apart.
     #[inline(always)]
-    fn walk_both<const WIDE: bool>(&self, ray: &Ray, any: bool) -> Option<Hit> {
+    fn walk_all<const WIDE: bool>(&self, ray: &Ray, any: bool) -> Option<Hit> {
         let mut tfar = ray.tfar;
         let boxes = BoxRay::new(ray.org, ray.dir, ray.tnear);
         let tris = TriangleRay::new(ray.org, ray.dir);
@@ -752,7 +752,7 @@ mod tests {
             for any in [false, true] {
                 // SAFETY: `avx2()` found the features.
                 let wide = unsafe { accel.traverse_avx2(&ray, any) };
-                assert_eq!(wide, accel.walk_both::<false>(&ray, any));
+                assert_eq!(wide, accel.walk_all::<false>(&ray, any));
             }
         }
     }

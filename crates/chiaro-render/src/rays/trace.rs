@@ -543,6 +543,12 @@ impl<'a> Tracer<'a> {
         let n = call.grid.len();
         let lanes = visited(call.lanes);
         let (reach, blur) = Reach::of(call, 2);
+        if reach.hits == Some(HitMode::Shader) {
+            call.said.push(format!(
+                "{}() does not run the shaders of what it meets yet (\"hitmode\" \"shader\"): their `Opacity` is taken, as \"primitive\" asks",
+                call.function
+            ));
+        }
         let (Some((_, from)), Some((_, to))) = (call.args.first(), call.args.get(1)) else {
             return;
         };
