@@ -59,8 +59,8 @@ const SMALL: f32 = 0.25;
 /// share of its ancestor's rate can be far from its own, since a rate is the largest a
 /// piece's lines take. A strip of `rays_hd`'s sky sphere reaching to its pole had the
 /// rate of the sphere's waist and was split across `u` into strips a tenth of a pixel
-/// wide there: 37 000 grids of eight micropolygons, for 8 000 pixels. The pieces this
-/// large are few, and measuring them is cheap.
+/// wide there: 37 000 grids of 8 to 64 micropolygons where 13 000 now hold the same
+/// micropolygons. The pieces this large are few, and measuring them is cheap.
 const MEASURED_ABOVE: usize = 16;
 
 /// A piece waiting in the planner: how many eye-plane splits made it (culled past the
