@@ -220,8 +220,11 @@ pub(super) fn optional<'a>(
 /// What is said of an optional parameter `Reach` does not take.
 pub(super) fn unheeded(function: &str, param: &Param<'_>) -> String {
     match (param.name.as_str(), &param.text) {
-        ("hitmode", text) => format!(
-            "{function}() knows the hit modes \"default\", \"shader\" and \"primitive\", not {text:?}: its hits give what the surfaces met say"
+        ("hitmode", Some(text)) => format!(
+            "{function}() knows the hit modes \"default\", \"shader\" and \"primitive\", not \"{text}\": its hits give what the surfaces met say"
+        ),
+        (name @ ("hitmode" | "label" | "subset"), None) => format!(
+            "{function}() takes a string for \"{name}\": the parameter is passed over"
         ),
         (name, _) => format!(
             "{function}() does not heed \"{name}\" yet (its rays meet everything visible to them)"
@@ -274,7 +277,7 @@ impl<'a> Reach<'a> {
         match param.name.as_str() {
             "bias" => self.bias = Some(param.value),
             "maxdist" => self.maxdist = Some(param.value),
-            "label" => self.label = param.text.clone().unwrap_or_default(),
+            "label" if param.text.is_some() => self.label = param.text.clone().unwrap_or_default(),
             "subset" if param.text.is_some() => self.subset = param.text.clone(),
             "hitmode" => match param.text.as_deref().and_then(HitMode::named) {
                 Some(mode) => self.hits = mode,
@@ -771,5 +774,48 @@ impl<'a> Tracer<'a> {
         frame.report.merge(deeper.report);
         buffers::give(origins);
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_parameter_not_taken_is_said_with_what_is_wrong_with_it() {
+        let layout = Layout {
+            base: chiaro_bytecode::Base::Float,
+            comps: 1,
+            len: 1,
+            array: false,
+            varying: false,
+        };
+        let one = [1.0f32];
+        let param = |name: &str, text: Option<&str>| Param {
+            name: name.to_owned(),
+            value: Src::new(&one, &layout, 1),
+            text: text.map(str::to_owned),
+        };
+        let mut reach = Reach::new();
+        for (name, text) in [
+            ("label", "mirror"),
+            ("subset", "walls"),
+            ("hitmode", "primitive"),
+        ] {
+            assert!(reach.heeds(&param(name, Some(text))), "{name}");
+        }
+        assert_eq!(
+            (reach.label.as_str(), reach.subset.as_deref(), reach.hits),
+            ("mirror", Some("walls"), Some(HitMode::Primitive))
+        );
+        for (name, text, said) in [
+            ("hitmode", Some("mirror"), "knows the hit modes"),
+            ("subset", None, "takes a string for \"subset\""),
+            ("hitsides", Some("front"), "does not heed \"hitsides\" yet"),
+        ] {
+            let p = param(name, text);
+            assert!(!reach.heeds(&p), "{name}");
+            assert!(unheeded("trace", &p).contains(said), "{name}");
+        }
     }
 }
