@@ -2,7 +2,8 @@
 //! points, in blocks of 2 × 2 quads, a block one primitive of the tree. A block's nine
 //! points stand for eight triangles, which the test meets in one pass of eight lanes: a
 //! third of the memory of the same triangles in packets (each of which holds its three
-//! points), and half the leaves a ray tests. A hit is told by the grid and where it lies
+//! points), and fewer leaves a ray tests (`rays_hd`: 3.3 blocks a ray, where it tested 4.9
+//! packets of four triangles). A hit is told by the grid and where it lies
 //! across it, from 0 to 1 along each direction, as Embree tells it.
 
 use crate::bounds::Bounds;
