@@ -21,7 +21,9 @@ pub struct Grid {
 }
 
 /// Up to 2 × 2 quads of a grid: its 3 × 3 points by axis, row by row (a block at a grid's
-/// last column or row repeats its last points: quads of no area, which no ray meets), the
+/// last column or row has NaN for the points past it: its quads there have edge functions
+/// of NaN, which no ray meets and which take no second test in double precision, as a
+/// repeated point's zeros would), the
 /// grid among all of the scene's, and the place of its first quad, `j nu + i`. Two cache
 /// lines.
 #[derive(Clone, Debug)]
@@ -64,10 +66,10 @@ impl Block {
         let mut out = Vec::with_capacity(nu.div_ceil(2) * nv.div_ceil(2));
         for j in (0..nv).step_by(2) {
             for i in (0..nu).step_by(2) {
-                let mut v = [[0.0; 9]; 3];
-                for r in 0..3 {
-                    for c in 0..3 {
-                        let p = at((i + c).min(nu), (j + r).min(nv));
+                let mut v = [[f32::NAN; 9]; 3];
+                for r in 0..3.min(nv + 1 - j) {
+                    for c in 0..3.min(nu + 1 - i) {
+                        let p = at(i + c, j + r);
                         for k in 0..3 {
                             v[k][3 * r + c] = p[k];
                         }
@@ -227,7 +229,7 @@ mod tests {
         };
         let blocks = Block::of(&points, g, 0).unwrap();
         assert_eq!(blocks.len(), 3 * 2);
-        // Triangles of some area, by lane: those of the repeated points have none.
+        // Triangles of some area, by lane: those past the grid's edge (NaN points) have none.
         let area = |b: &Block, lane: usize| {
             let p = |c: usize| -> [f32; 3] { std::array::from_fn(|k| b.v[k][CORNERS[c][lane]]) };
             let (a, e, f) = (p(0), p(1), p(2));
