@@ -218,15 +218,20 @@ mod tests {
         points
     }
 
+    /// A grid of `nu × nv` quads from the list's first point.
+    fn whole(nu: usize, nv: usize) -> Grid {
+        Grid {
+            first: 0,
+            nu: nu as u32,
+            nv: nv as u32,
+        }
+    }
+
     #[test]
     fn a_grid_of_odd_size_is_blocks_covering_every_quad_once() {
         let (nu, nv) = (5, 3);
         let points = bumpy(nu, nv);
-        let g = Grid {
-            first: 0,
-            nu: nu as u32,
-            nv: nv as u32,
-        };
+        let g = whole(nu, nv);
         let blocks = Block::of(&points, g, 0).unwrap();
         assert_eq!(blocks.len(), 3 * 2);
         // Triangles of some area, by lane: those past the grid's edge (NaN points) have none.
@@ -259,11 +264,7 @@ mod tests {
     fn a_ray_meets_a_block_where_its_triangles_put_it() {
         let (nu, nv) = (4, 4);
         let points = bumpy(nu, nv);
-        let g = Grid {
-            first: 0,
-            nu: nu as u32,
-            nv: nv as u32,
-        };
+        let g = whole(nu, nv);
         let shape = Shape {
             geometry: 0,
             index: 0,

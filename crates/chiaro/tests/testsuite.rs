@@ -967,15 +967,24 @@ fn a_hit_gives_its_primitives_colour_or_its_shaders_as_the_hit_mode_says() {
         ("call_says_shader.tif", green),
         ("call_says_primitive.tif", red),
     ] {
-        let p = read_float_tiff(&out.join(picture));
-        assert_eq!((p.w, p.h), (64, 48));
-        for (i, px) in p.px.iter().enumerate() {
-            // The mirror's top edge is at the middle row; a row either side holds both.
-            match i / p.w {
-                y if y >= 26 => assert_eq!(*px, mirrored, "{picture}: pixel {i} in the mirror"),
-                y if y <= 21 => assert_eq!(*px, green, "{picture}: pixel {i} seen directly"),
-                _ => {}
+        in_the_mirror(&out.join(picture), mirrored, Some(green));
+    }
+}
+
+/// Checks a 64 × 48 picture of the mirror of `rays/reflection` (its top edge at the
+/// middle row; a row either side holds both): every pixel below is `mirrored`, every
+/// pixel above `direct` where it is given.
+fn in_the_mirror(path: &Path, mirrored: [f32; 4], direct: Option<[f32; 4]>) {
+    let p = read_float_tiff(path);
+    assert_eq!((p.w, p.h), (64, 48));
+    let picture = path.display();
+    for (i, px) in p.px.iter().enumerate() {
+        match (i / p.w, direct) {
+            (y, _) if y >= 26 => assert_eq!(*px, mirrored, "{picture}: pixel {i} in the mirror"),
+            (y, Some(direct)) if y <= 21 => {
+                assert_eq!(*px, direct, "{picture}: pixel {i} seen directly")
             }
+            _ => {}
         }
     }
 }
@@ -995,12 +1004,7 @@ fn rays_cast_into_a_subset_meet_only_its_groups_members() {
         ("nobody.tif", [0.0, 0.0, 0.0, 1.0]),
         ("all.tif", red),
     ] {
-        let p = read_float_tiff(&out.join(picture));
-        assert_eq!((p.w, p.h), (64, 48));
-        // Below the mirror's top edge (the middle row) and a row past it.
-        for (i, px) in p.px.iter().enumerate().skip(26 * p.w) {
-            assert_eq!(*px, mirrored, "{picture}: pixel {i} in the mirror");
-        }
+        in_the_mirror(&out.join(picture), mirrored, None);
     }
 }
 
