@@ -9,7 +9,8 @@
 use crate::bounds::{greater, lesser, Bounds};
 use crate::node::{Child, Node, WIDTH};
 
-/// Bins per axis.
+/// Bins per axis, at most: a node of `n` references bins them into `4 + n / 20` of these
+/// (`bins_for`), as Embree does.
 const BINS: usize = 16;
 /// The fewest references whose two halves are built in parallel: below, a task costs more
 /// than it saves.
@@ -91,11 +92,11 @@ struct Sides {
     right: (Bounds, Bounds),
 }
 
-/// The cheapest split: its axis, the bin scale and last bin on the left, its cost in
-/// units of one leaf test, and the boxes around each side's boxes.
+/// The cheapest split: its axis, where it cuts, its cost in units of one leaf test, and the
+/// boxes around each side's boxes.
 struct Best {
     axis: usize,
-    at: (f32, f32, usize),
+    at: Cut,
     cost: f32,
     left: Bounds,
     right: Bounds,
@@ -267,28 +268,47 @@ impl Packets {
     }
 }
 
-/// The scale taking twice a centroid's offset from the centroids' box into bins.
-fn bin_scale(lo: f32, hi: f32) -> f32 {
+/// How many bins a node of `n` references sorts them into along each axis. Most nodes are
+/// near the leaves, where sixteen bins cost three sweeps of sixteen a node whatever its
+/// size (two fifths of the build) for splits no better than four bins find there.
+fn bins_for(n: usize) -> usize {
+    (4 + n / 20).min(BINS)
+}
+
+/// The scale taking twice a centroid's offset from the centroids' box into `bins` bins.
+fn bin_scale(lo: f32, hi: f32, bins: usize) -> f32 {
     let extent = hi - lo;
     if extent > 0.0 {
-        BINS as f32 * (1.0 - 1e-5) / extent
+        bins as f32 * (1.0 - 1e-5) / extent
     } else {
         0.0
     }
 }
 
+/// Where one axis is cut: the least doubled centroid, the bin scale, the last bin and the
+/// last bin on the left.
+#[derive(Clone, Copy)]
+struct Cut {
+    lo: f32,
+    scale: f32,
+    top: usize,
+    last: usize,
+}
+
 #[inline]
-fn bin_of(c2: f32, lo: f32, scale: f32) -> usize {
+fn bin_of(c2: f32, lo: f32, scale: f32, top: usize) -> usize {
     // Through `i32`, whose conversion is one instruction and two fixes where `usize`'s is
     // six; a NaN centroid bins at 0.
-    (((c2 - lo) * scale) as i32).clamp(0, BINS as i32 - 1) as usize
+    (((c2 - lo) * scale) as i32).clamp(0, top as i32) as usize
 }
 
 /// The cheapest split of `refs` (whose doubled centroids lie in `centers`, whose boxes make
 /// `bounds`); `None` when the centroids all coincide.
 fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets) -> Option<Best> {
     let (lo, hi) = (centers.min, centers.max);
-    let scale: [f32; 3] = std::array::from_fn(|k| bin_scale(lo[k], hi[k]));
+    let n = bins_for(refs.len());
+    let top = n - 1;
+    let scale: [f32; 3] = std::array::from_fn(|k| bin_scale(lo[k], hi[k], n));
     if scale.iter().all(|s| *s == 0.0) {
         return None;
     }
@@ -296,7 +316,7 @@ fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets
     let mut bins = [[PrimRef::EMPTY; BINS]; 3];
     for r in refs {
         for k in 0..3 {
-            let b = bin_of(r.center2(k), lo[k], scale[k]);
+            let b = bin_of(r.center2(k), lo[k], scale[k], top);
             counts[k][b] += 1;
             bins[k][b] = bins[k][b].holding(r);
         }
@@ -309,14 +329,14 @@ fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets
         let mut right_box = [Bounds::EMPTY; BINS];
         let mut right_count = [0u32; BINS];
         let (mut b, mut c) = (Bounds::EMPTY, 0);
-        for i in (1..BINS).rev() {
+        for i in (1..n).rev() {
             b = b.union(boxes[k][i]);
             c += counts[k][i];
             right_box[i] = b;
             right_count[i] = c;
         }
         let (mut b, mut c) = (Bounds::EMPTY, 0);
-        for i in 0..BINS - 1 {
+        for i in 0..top {
             b = b.union(boxes[k][i]);
             c += counts[k][i];
             let (n_left, n_right) = (c, right_count[i + 1]);
@@ -331,7 +351,12 @@ fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets
             if best.as_ref().is_none_or(|best| cost < best.cost) {
                 best = Some(Best {
                     axis: k,
-                    at: (lo[k], scale[k], i),
+                    at: Cut {
+                        lo: lo[k],
+                        scale: scale[k],
+                        top,
+                        last: i,
+                    },
                     cost,
                     left: b,
                     right: right_box[i + 1],
@@ -345,14 +370,10 @@ fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets
     })
 }
 
-/// Puts the references whose centroid bins at or left of `last` first; returns how many,
+/// Puts the references whose centroid bins at or left of the cut first; returns how many,
 /// and the boxes around each side's doubled centroids.
-fn partition(
-    refs: &mut [PrimRef],
-    axis: usize,
-    (lo, scale, last): (f32, f32, usize),
-) -> (usize, Bounds, Bounds) {
-    let left = |r: &PrimRef| bin_of(r.center2(axis), lo, scale) <= last;
+fn partition(refs: &mut [PrimRef], axis: usize, cut: Cut) -> (usize, Bounds, Bounds) {
+    let left = |r: &PrimRef| bin_of(r.center2(axis), cut.lo, cut.scale, cut.top) <= cut.last;
     let (mut on_left, mut on_right) = (Bounds::EMPTY, Bounds::EMPTY);
     let (mut i, mut j) = (0, refs.len());
     while i < j {

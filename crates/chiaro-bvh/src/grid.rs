@@ -7,6 +7,8 @@
 //! across it, from 0 to 1 along each direction, as Embree tells it.
 
 use crate::bounds::Bounds;
+#[cfg(target_arch = "x86_64")]
+use crate::triangle::nearest_avx2;
 use crate::triangle::{nearest, TriangleHit, TriangleRay};
 
 /// A grid among a geometry's points: `(nu + 1) × (nv + 1)` of them from `first` on, `u`
@@ -107,7 +109,7 @@ impl Block {
         if WIDE {
             // SAFETY: `WIDE` is set only in code compiled for AVX2, which runs only where
             // the processor has it (`Accel::traverse`).
-            return nearest(unsafe { self.corners_avx2(ray) }, tnear, tfar);
+            return unsafe { nearest_avx2(self.corners_avx2(ray), tnear, tfar) };
         }
         nearest(self.corners(ray), tnear, tfar)
     }
@@ -128,14 +130,14 @@ impl Block {
         corners
     }
 
-    /// `corners` in AVX2: the first eight points of an axis in one vector, sheared as the
-    /// plain loop shears them (no fused products, so the same bits), and each corner's
-    /// lanes one permutation of it, the ninth point blended in where a lane takes it. The
-    /// compiler made the plain loop's gathers a scalar move each.
+    /// `corners` in AVX2, as vectors: the first eight points of an axis in one vector,
+    /// sheared as the plain loop shears them (no fused products, so the same bits), and
+    /// each corner's lanes one permutation of it, the ninth point blended in where a lane
+    /// takes it. The compiler made the plain loop's gathers a scalar move each.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    unsafe fn corners_avx2(&self, ray: &TriangleRay) -> [[[f32; 8]; 3]; 3] {
+    unsafe fn corners_avx2(&self, ray: &TriangleRay) -> [[std::arch::x86_64::__m256; 3]; 3] {
         use std::arch::x86_64::*;
         let [kx, ky, kz] = ray.k;
         let [sx, sy, sz] = ray.shear;
@@ -162,24 +164,20 @@ impl Block {
             let i = CORNERS[c].map(|i| (i % 8) as i32);
             _mm256_setr_epi32(i[0], i[1], i[2], i[3], i[4], i[5], i[6], i[7])
         };
-        let mut corners = [[[0.0f32; 8]; 3]; 3];
-        for (c, corner) in corners.iter_mut().enumerate() {
+        std::array::from_fn(|c| {
             let at = index(c);
-            for (k, out) in corner.iter_mut().enumerate() {
+            std::array::from_fn(|k| {
                 let lanes = _mm256_permutevar8x32_ps(axes[k], at);
                 let nine = _mm256_set1_ps(ninth[k]);
                 // The lanes whose point is the ninth: the last of corner 1, the seventh of
                 // corner 2 (`CORNERS`).
-                let lanes = match c {
+                match c {
                     1 => _mm256_blend_ps::<0b1000_0000>(lanes, nine),
                     2 => _mm256_blend_ps::<0b0100_0000>(lanes, nine),
                     _ => lanes,
-                };
-                // SAFETY: `out` holds eight floats.
-                unsafe { _mm256_storeu_ps(out.as_mut_ptr(), lanes) };
-            }
-        }
-        corners
+                }
+            })
+        })
     }
 
     /// Where lane `lane`'s hit lies across the grid of `shape`, from 0 to 1 along `u` and
@@ -290,8 +288,19 @@ mod tests {
             #[cfg(target_arch = "x86_64")]
             if chiaro_math::cpu::avx2() {
                 for b in &blocks {
-                    // SAFETY: the processor has AVX2.
-                    assert_eq!(unsafe { b.corners_avx2(&ray) }, b.corners(&ray));
+                    // SAFETY: the processor has AVX2; `stored` holds eight floats.
+                    let wide = unsafe { b.corners_avx2(&ray) }.map(|corner| {
+                        corner.map(|x| {
+                            let mut stored = [0.0f32; 8];
+                            unsafe { std::arch::x86_64::_mm256_storeu_ps(stored.as_mut_ptr(), x) };
+                            stored
+                        })
+                    });
+                    assert_eq!(wide, b.corners(&ray));
+                    assert_eq!(
+                        b.hit::<true>(&ray, 0.0, f32::INFINITY),
+                        b.hit::<false>(&ray, 0.0, f32::INFINITY)
+                    );
                 }
             }
             let (t, u, v) = met[0];

@@ -40,27 +40,33 @@ pub(crate) const WIDTH: usize = 8;
 /// The most primitives a tree can hold: a leaf's first one has 27 bits.
 pub(crate) const MAX_PRIMITIVES: usize = 1 << 27;
 
-/// Eight children's boxes, `min[axis][child]` and `max[axis][child]`; an unused slot has an
-/// empty box (no ray meets it). A node starts a cache line, so its 224 bytes take four.
+/// Eight children's boxes as six rows, `rows[axis][child]` their least coordinates and
+/// `rows[3 + axis][child]` their greatest; an unused slot has an empty box (no ray meets
+/// it). A node starts a cache line, so its 224 bytes take four.
 #[derive(Clone, Debug)]
 #[repr(C, align(64))]
 pub(crate) struct Node {
-    pub min: [[f32; WIDTH]; 3],
-    pub max: [[f32; WIDTH]; 3],
+    pub rows: [[f32; WIDTH]; 6],
     pub child: [u32; WIDTH],
 }
 
 impl Node {
     pub const EMPTY: Node = Node {
-        min: [[f32::INFINITY; WIDTH]; 3],
-        max: [[f32::NEG_INFINITY; WIDTH]; 3],
+        rows: [
+            [f32::INFINITY; WIDTH],
+            [f32::INFINITY; WIDTH],
+            [f32::INFINITY; WIDTH],
+            [f32::NEG_INFINITY; WIDTH],
+            [f32::NEG_INFINITY; WIDTH],
+            [f32::NEG_INFINITY; WIDTH],
+        ],
         child: [0; WIDTH],
     };
 
     pub fn set(&mut self, slot: usize, b: Bounds, child: Child) {
         for k in 0..3 {
-            self.min[k][slot] = b.min[k];
-            self.max[k][slot] = b.max[k];
+            self.rows[k][slot] = b.min[k];
+            self.rows[3 + k][slot] = b.max[k];
         }
         self.child[slot] = child.encode();
     }
@@ -79,35 +85,42 @@ impl Node {
     #[cfg(test)]
     pub fn get(&self, slot: usize) -> Option<(Bounds, Child)> {
         let b = Bounds {
-            min: std::array::from_fn(|k| self.min[k][slot]),
-            max: std::array::from_fn(|k| self.max[k][slot]),
+            min: std::array::from_fn(|k| self.rows[k][slot]),
+            max: std::array::from_fn(|k| self.rows[3 + k][slot]),
         };
         (!b.is_empty()).then(|| (b, Child::decode(self.child[slot])))
     }
 }
 
-/// A ray as the box test wants it: per axis, the origin, the reciprocal direction and
-/// which of a box's planes it meets first.
+/// A ray as the box test wants it: per axis, the origin, the reciprocal direction, and the
+/// rows of a node holding the planes it enters and leaves a box by.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct BoxRay {
     org: [f32; 3],
     inv: [f32; 3],
-    /// Per axis, whether the ray runs towards minus (it enters through the box's `max`).
-    negative: [bool; 3],
+    /// Per axis, the row of a node's planes the ray enters its boxes by: the greatest
+    /// coordinates where the ray runs towards minus, else the least; always below 6.
+    near: [usize; 3],
+    /// Per axis, the other row; always below 6.
+    far: [usize; 3],
     tnear: f32,
 }
 
 /// `1 + 2γ(3)` of Ize's robust traversal: widening the far distance by this keeps a ray
-/// from slipping between the rounded slabs of boxes that share a face.
+/// from slipping between the rounded slabs of boxes that share a face. The nearest of the
+/// far planes is widened, which rounds as widening each would (rounding is monotonic) for
+/// one multiplication where there were three.
 const FAR_WIDEN: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 
 impl BoxRay {
     pub fn new(org: [f32; 3], dir: [f32; 3], tnear: f32) -> BoxRay {
         let inv: [f32; 3] = std::array::from_fn(|k| 1.0 / dir[k]);
+        let negative: [bool; 3] = std::array::from_fn(|k| inv[k] < 0.0);
         BoxRay {
             org,
             inv,
-            negative: std::array::from_fn(|k| inv[k] < 0.0),
+            near: std::array::from_fn(|k| if negative[k] { 3 + k } else { k }),
+            far: std::array::from_fn(|k| if negative[k] { k } else { 3 + k }),
             tnear,
         }
     }
@@ -117,13 +130,9 @@ impl BoxRay {
     #[inline(always)]
     pub fn enter(&self, node: &Node, tfar: f32) -> ([f32; WIDTH], u32) {
         let mut near = [self.tnear; WIDTH];
-        let mut far = [tfar * FAR_WIDEN; WIDTH];
+        let mut far = [tfar; WIDTH];
         for k in 0..3 {
-            let (a, b) = if self.negative[k] {
-                (&node.max[k], &node.min[k])
-            } else {
-                (&node.min[k], &node.max[k])
-            };
+            let (a, b) = (&node.rows[self.near[k]], &node.rows[self.far[k]]);
             for i in 0..WIDTH {
                 // A ray parallel to an axis gets ±infinity from the slab it is outside of
                 // (so it misses) and NaN where it lies in a slab's plane, which these
@@ -131,12 +140,13 @@ impl BoxRay {
                 // each is one `maxps` or `minps`, where `f32::max` is three instructions.
                 let (t0, t1) = (
                     (a[i] - self.org[k]) * self.inv[k],
-                    (b[i] - self.org[k]) * self.inv[k] * FAR_WIDEN,
+                    (b[i] - self.org[k]) * self.inv[k],
                 );
                 near[i] = if t0 > near[i] { t0 } else { near[i] };
                 far[i] = if t1 < far[i] { t1 } else { far[i] };
             }
         }
+        let far = far.map(|f| f * FAR_WIDEN);
         let mut mask = 0;
         for i in 0..WIDTH {
             mask |= u32::from(near[i] <= far[i]) << i;
@@ -169,29 +179,32 @@ impl BoxRay {
     }
 
     /// `enter` in AVX2 intrinsics: `maxps` and `minps` give their second operand where the
-    /// first is NaN, as the plain loop's comparisons do.
+    /// first is NaN, as the plain loop's comparisons do. The rows are picked by index, not
+    /// by the ray's signs (a branch or a conditional move a plane, on the path from one
+    /// node's load to the next).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     #[inline]
     unsafe fn enter_avx2(&self, node: &Node, tfar: f32) -> ([f32; WIDTH], u32) {
         use std::arch::x86_64::*;
-        let widen = _mm256_set1_ps(FAR_WIDEN);
         let mut near = _mm256_set1_ps(self.tnear);
-        let mut far = _mm256_set1_ps(tfar * FAR_WIDEN);
+        let mut far = _mm256_set1_ps(tfar);
         for k in 0..3 {
-            let (a, b) = if self.negative[k] {
-                (&node.max[k], &node.min[k])
-            } else {
-                (&node.min[k], &node.max[k])
+            // SAFETY: `BoxRay::new` makes every row index below 6, and each row holds
+            // eight floats.
+            let (a, b) = unsafe {
+                (
+                    _mm256_loadu_ps(node.rows.get_unchecked(self.near[k]).as_ptr()),
+                    _mm256_loadu_ps(node.rows.get_unchecked(self.far[k]).as_ptr()),
+                )
             };
             let (org, inv) = (_mm256_set1_ps(self.org[k]), _mm256_set1_ps(self.inv[k]));
-            // SAFETY: each row holds eight floats.
-            let (a, b) = unsafe { (_mm256_loadu_ps(a.as_ptr()), _mm256_loadu_ps(b.as_ptr())) };
             let t0 = _mm256_mul_ps(_mm256_sub_ps(a, org), inv);
-            let t1 = _mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(b, org), inv), widen);
+            let t1 = _mm256_mul_ps(_mm256_sub_ps(b, org), inv);
             near = _mm256_max_ps(t0, near);
             far = _mm256_min_ps(t1, far);
         }
+        let far = _mm256_mul_ps(far, _mm256_set1_ps(FAR_WIDEN));
         let met = _mm256_cmp_ps::<_CMP_LE_OQ>(near, far);
         let t = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), near, met);
         let mut out = [0.0f32; WIDTH];

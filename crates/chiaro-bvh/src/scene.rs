@@ -4,6 +4,7 @@
 //! the objects a renderer repeats (`ObjectInstance`) share one tree. Committed scenes are
 //! immutable and `Sync`: every thread traces the same one.
 
+use std::mem::MaybeUninit;
 use std::sync::Arc;
 
 use chiaro_math::Matrix4;
@@ -11,10 +12,8 @@ use chiaro_math::Matrix4;
 use crate::bounds::Bounds;
 use crate::build::{build, Tree};
 use crate::grid::{Block, Grid, Shape};
-#[cfg(test)]
-use crate::node::Node;
-use crate::node::{BoxRay, Child, MAX_PRIMITIVES, WIDTH};
-use crate::triangle::{Packet, TriangleHit, TriangleRay};
+use crate::node::{BoxRay, Child, Node, MAX_PRIMITIVES, WIDTH};
+use crate::triangle::{Packet, TriangleHit, TriangleRay, LANES};
 
 /// A ray from `org` along `dir` (of any length: `t` counts lengths of `dir`), meeting
 /// surfaces between `tnear` and `tfar`, and the instances whose mask shares a bit with
@@ -166,33 +165,33 @@ struct Triangles {
 }
 
 /// A packet with the geometry and triangle ids of its lanes (`u32::MAX` for an unused
-/// lane), on the cache line the packet's last vertex coordinates end on: the ids of the
-/// nearest hit are read from memory the test has just read, where a list of their own
+/// lane), right after the packet's last vertex coordinates: the ids of the nearest hit
+/// are read from memory beside what the test has just read, where a list of their own
 /// cost a cache miss a ray (a tenth of the walk).
 #[derive(Clone, Debug)]
 #[repr(C, align(64))]
 struct Tagged {
     packet: Packet,
-    ids: [(u32, u32); 4],
+    ids: [(u32, u32); LANES],
 }
 
 impl Triangles {
     fn new(triangles: &[[[f32; 3]; 3]], ids: &[(u32, u32)]) -> Triangles {
         let mut boxes: Vec<Bounds> = triangles.iter().map(|t| Bounds::of_points(t)).collect();
-        boxes.truncate(MAX_PRIMITIVES / 4);
-        let mut tree = build(&boxes, 4);
+        boxes.truncate(MAX_PRIMITIVES / LANES);
+        let mut tree = build(&boxes, LANES);
         let mut packets = Vec::with_capacity(tree.order.len() / 3 + 1);
         let order = std::mem::take(&mut tree.order);
         for node in &mut tree.nodes {
             node.map_leaves(|start, count| {
                 let first = packets.len() as u32;
                 let run = &order[start as usize..(start + count) as usize];
-                for four in run.chunks(4) {
+                for eight in run.chunks(LANES) {
                     let mut t = Tagged {
-                        packet: Packet::default(),
-                        ids: [(u32::MAX, u32::MAX); 4],
+                        packet: Packet::EMPTY,
+                        ids: [(u32::MAX, u32::MAX); LANES],
                     };
-                    for (lane, &i) in four.iter().enumerate() {
+                    for (lane, &i) in eight.iter().enumerate() {
                         t.packet.set(lane, &triangles[i as usize]);
                         t.ids[lane] = ids[i as usize];
                     }
@@ -282,8 +281,7 @@ pub struct Accel {
     alone: bool,
 }
 
-/// Traversal's stack entries kept in place; a deeper walk (a tree far from balanced) goes
-/// on in a `Vec`.
+/// Traversal's stack entries kept in place (`Stack`).
 const STACK: usize = 64;
 
 /// A hit in the triangles' or the blocks' own tree: the packet or block and the lane stand
@@ -357,7 +355,8 @@ impl Accel {
         let mut near = None;
         if !t.packets.is_empty() {
             near = walk::<WIDE, _>(&t.tree, &boxes, &mut tfar, any, |p, reach| {
-                let (lane, h) = tris.hit4(&t.packets[p as usize].packet, ray.tnear, reach)?;
+                let packet = &t.packets[p as usize].packet;
+                let (lane, h) = tris.hit_packet::<WIDE>(packet, ray.tnear, reach)?;
                 Some(LeafHit {
                     h,
                     item: p,
@@ -448,7 +447,8 @@ impl Distance for Hit {
 ///
 /// As Embree walks: a node's children met are found as bits of a mask, and the nearest is
 /// visited next without going through the stack; a ray mostly meets one or two children
-/// of a node, so most nodes push nothing or one entry.
+/// of a node, so most nodes push nothing or one entry. The word of the child visited next
+/// is all the loop carries (an `Option` of it went through memory between nodes).
 #[inline(always)]
 fn walk<const WIDE: bool, H: Distance>(
     tree: &Tree,
@@ -458,32 +458,12 @@ fn walk<const WIDE: bool, H: Distance>(
     mut leaf: impl FnMut(u32, f32) -> Option<H>,
 ) -> Option<H> {
     let mut best = None;
-    // Child words and the distance their box is entered at.
-    let mut stack = [(0u32, 0.0f32); STACK];
-    let mut deeper = Vec::new();
-    let mut top = 0;
+    let mut entries = MaybeUninit::uninit();
+    let mut stack = Stack::new(&mut entries);
     // The root is node 0.
-    let mut next = Some(0u32);
+    let mut word = 0u32;
     loop {
-        let word = match next.take() {
-            Some(word) => word,
-            None => {
-                let (word, t) = if top > 0 {
-                    top -= 1;
-                    stack[top]
-                } else if let Some(entry) = deeper.pop() {
-                    entry
-                } else {
-                    return best;
-                };
-                if t > *tfar {
-                    continue;
-                }
-                word
-            }
-        };
-        let node = match Child::decode(word) {
-            Child::Node(n) => &tree.nodes[n as usize],
+        match Child::decode(word) {
             Child::Leaf { start, count } => {
                 for item in start..start + count {
                     if let Some(hit) = leaf(item, *tfar) {
@@ -494,46 +474,138 @@ fn walk<const WIDE: bool, H: Distance>(
                         }
                     }
                 }
-                continue;
             }
-        };
-        let (enter, mut mask) = boxes.enter_for::<WIDE>(node, *tfar);
-        if mask == 0 {
-            continue;
+            Child::Node(n) => {
+                let node = &tree.nodes[n as usize];
+                let (enter, mut mask) = boxes.enter_for::<WIDE>(node, *tfar);
+                if mask != 0 {
+                    let first = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    if mask == 0 {
+                        word = node.child[first];
+                        continue;
+                    }
+                    let second = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    let (near, far) = if enter[second] <= enter[first] {
+                        (second, first)
+                    } else {
+                        (first, second)
+                    };
+                    if mask == 0 {
+                        stack.push((node.child[far], enter[far]));
+                        word = node.child[near];
+                        continue;
+                    }
+                    word = nearest_last(node, &enter, [far, near], mask, &mut stack);
+                    continue;
+                }
+            }
         }
-        let first = mask.trailing_zeros() as usize;
+        // Nothing nearer below this child: on with the nearest entry still ahead of `tfar`.
+        match stack.pop(*tfar) {
+            Some(next) => word = next,
+            None => return best,
+        }
+    }
+}
+
+/// Three or more children met: all but the nearest go on the stack farthest first, so the
+/// nearer come off it first; returns the nearest's word. `two` are the first two met,
+/// farther first; `mask` the others.
+#[inline(always)]
+fn nearest_last(
+    node: &Node,
+    enter: &[f32; WIDTH],
+    two: [usize; 2],
+    mut mask: u32,
+    stack: &mut Stack<'_>,
+) -> u32 {
+    let mut met: [(u32, f32); WIDTH] = [(0, 0.0); WIDTH];
+    met[0] = (node.child[two[0]], enter[two[0]]);
+    met[1] = (node.child[two[1]], enter[two[1]]);
+    let mut count = 2;
+    while mask != 0 {
+        let i = mask.trailing_zeros() as usize;
         mask &= mask - 1;
-        if mask == 0 {
-            next = Some(node.child[first]);
-            continue;
+        let t = enter[i];
+        let mut at = count;
+        while at > 0 && met[at - 1].1 < t {
+            met[at] = met[at - 1];
+            at -= 1;
         }
-        // Two or more: all but the nearest go on the stack farthest first, so the nearer
-        // come off it first.
-        let mut met: [(u32, f32); WIDTH] = [(0, 0.0); WIDTH];
-        met[0] = (node.child[first], enter[first]);
-        let mut count = 1;
-        while mask != 0 {
-            let i = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            let t = enter[i];
-            let mut at = count;
-            while at > 0 && met[at - 1].1 < t {
-                met[at] = met[at - 1];
-                at -= 1;
-            }
-            met[at] = (node.child[i], t);
-            count += 1;
+        met[at] = (node.child[i], t);
+        count += 1;
+    }
+    for &entry in &met[..count - 1] {
+        stack.push(entry);
+    }
+    met[count - 1].0
+}
+
+/// Child words put aside by the walk and the distance their box is entered at: `STACK` in
+/// place, a deeper walk (a tree far from balanced) going on in a `Vec`. The entries start
+/// unwritten, and apart from the rest: beside the count, the compiler zeroed them with it,
+/// a `memset` call a walk (a twentieth of a coherent ray's instructions).
+struct Stack<'a> {
+    entries: &'a mut MaybeUninit<[(u32, f32); STACK]>,
+    top: usize,
+    deeper: Vec<(u32, f32)>,
+}
+
+impl<'a> Stack<'a> {
+    #[inline(always)]
+    fn new(entries: &'a mut MaybeUninit<[(u32, f32); STACK]>) -> Stack<'a> {
+        Stack {
+            entries,
+            top: 0,
+            deeper: Vec::new(),
         }
-        next = Some(met[count - 1].0);
-        for &entry in &met[..count - 1] {
-            if top == STACK {
-                // The full array's entries are nearer than any pushed later but popped
-                // after: spilled, they keep the order the walk wants.
-                deeper.extend_from_slice(&stack[..top]);
-                top = 0;
+    }
+
+    #[inline(always)]
+    fn push(&mut self, entry: (u32, f32)) {
+        if self.top == STACK {
+            // The full array's entries are nearer than any pushed later but popped after:
+            // spilled, they keep the order the walk wants.
+            // SAFETY: the entries below `top` (all of them) were written by `push`.
+            self.deeper
+                .extend_from_slice(unsafe { self.entries.assume_init_ref() });
+            self.top = 0;
+        }
+        // SAFETY: `top` is below `STACK` here.
+        unsafe {
+            self.entries
+                .as_mut_ptr()
+                .cast::<(u32, f32)>()
+                .add(self.top)
+                .write(entry)
+        };
+        self.top += 1;
+    }
+
+    /// The last word pushed whose box is entered no farther than `tfar` (those beyond are
+    /// dropped), if any.
+    #[inline(always)]
+    fn pop(&mut self, tfar: f32) -> Option<u32> {
+        loop {
+            let (word, t) = if self.top > 0 {
+                self.top -= 1;
+                // SAFETY: `top` is below `STACK`, and the entries below it were written by
+                // `push`.
+                unsafe {
+                    self.entries
+                        .as_ptr()
+                        .cast::<(u32, f32)>()
+                        .add(self.top)
+                        .read()
+                }
+            } else {
+                self.deeper.pop()?
+            };
+            if t <= tfar {
+                return Some(word);
             }
-            stack[top] = entry;
-            top += 1;
         }
     }
 }

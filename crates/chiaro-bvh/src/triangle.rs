@@ -48,7 +48,7 @@ impl TriangleRay {
     }
 
     /// The hit with the triangle `(a, b, c)` between `tnear` and `tfar`, either side facing:
-    /// the paper's test one triangle at a time, the reference `hit4` is checked against.
+    /// the paper's test one triangle at a time, the reference `hit_packet` is checked against.
     #[cfg(test)]
     pub fn hit(&self, tri: &[[f32; 3]; 3], tnear: f32, tfar: f32) -> Option<TriangleHit> {
         let [kx, ky, kz] = self.k;
@@ -92,15 +92,24 @@ impl TriangleRay {
     }
 }
 
-/// Four triangles, coordinates by vertex, axis and lane, so one ray meets all four in the
-/// same vector instructions (Embree's `Triangle4`); an unused lane is all zeros, which no
-/// ray hits (its edge functions and determinant are zero).
-#[derive(Clone, Debug, Default)]
+/// Eight triangles, coordinates by vertex, axis and lane, so one ray meets all eight in the
+/// same vector instructions (Embree's `Triangle8`); an unused lane is NaN, which no ray hits
+/// (its edge functions are NaN, never zero, so it takes no second test either). Eight, not
+/// four: AVX2 tests eight in the instructions of four, and leaves of eight make the tree a
+/// level shallower.
+#[derive(Clone, Debug)]
 pub(crate) struct Packet {
-    pub v: [[[f32; 4]; 3]; 3],
+    pub v: [[[f32; LANES]; 3]; 3],
 }
 
+/// Triangles a packet holds.
+pub(crate) const LANES: usize = 8;
+
 impl Packet {
+    pub const EMPTY: Packet = Packet {
+        v: [[[f32::NAN; LANES]; 3]; 3],
+    };
+
     pub fn set(&mut self, lane: usize, tri: &[[f32; 3]; 3]) {
         for (vertex, p) in tri.iter().enumerate() {
             for (k, x) in p.iter().enumerate() {
@@ -118,14 +127,51 @@ impl Packet {
 
 impl TriangleRay {
     /// The nearest hit among a packet's triangles between `tnear` and `tfar`, and its lane.
+    /// `WIDE` where the caller was compiled for AVX2.
     #[inline(always)]
-    pub fn hit4(&self, p: &Packet, tnear: f32, tfar: f32) -> Option<(usize, TriangleHit)> {
+    pub fn hit_packet<const WIDE: bool>(
+        &self,
+        p: &Packet,
+        tnear: f32,
+        tfar: f32,
+    ) -> Option<(usize, TriangleHit)> {
+        #[cfg(target_arch = "x86_64")]
+        if WIDE {
+            // SAFETY: `WIDE` is set only in code compiled for AVX2, which runs only where
+            // the processor has it (`Accel::traverse`).
+            return unsafe { nearest_avx2(p.v.map(|a| self.sheared_avx2(&a)), tnear, tfar) };
+        }
         let [a, b, c] = &p.v;
         nearest(
             [self.sheared(a), self.sheared(b), self.sheared(c)],
             tnear,
             tfar,
         )
+    }
+
+    /// `sheared` of eight points in AVX2, the same operations in the same order.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn sheared_avx2(&self, p: &[[f32; LANES]; 3]) -> [std::arch::x86_64::__m256; 3] {
+        use std::arch::x86_64::*;
+        let [kx, ky, kz] = self.k;
+        let [sx, sy, sz] = self.shear;
+        let o = self.org;
+        // SAFETY: each axis holds eight floats.
+        let row = |k: usize| unsafe { _mm256_loadu_ps(p[k].as_ptr()) };
+        let z = _mm256_sub_ps(row(kz), _mm256_set1_ps(o[kz]));
+        let along = |k: usize, s: f32| {
+            _mm256_sub_ps(
+                _mm256_sub_ps(row(k), _mm256_set1_ps(o[k])),
+                _mm256_mul_ps(_mm256_set1_ps(s), z),
+            )
+        };
+        [
+            along(kx, sx),
+            along(ky, sy),
+            _mm256_mul_ps(_mm256_set1_ps(sz), z),
+        ]
     }
 
     /// The points `x`, `y`, `z` (by axis, `N` of them) in the ray's space: sheared `x` and
@@ -196,11 +242,27 @@ pub(crate) fn nearest<const N: usize>(
             & (t_signed >= tnear * det_abs)
             & (t_signed <= tfar * det_abs);
     }
-    if !met.iter().any(|m| *m) {
-        return None;
-    }
+    let bits = met
+        .iter()
+        .enumerate()
+        .fold(0u32, |b, (i, m)| b | u32::from(*m) << i);
+    pick(bits, &t, &det, &v, &w)
+}
+
+/// The nearest of the lanes in `bits` (whose triangles the ray meets within its range):
+/// the ordering test without a division, then the hit's distance and barycentrics.
+#[inline(always)]
+fn pick<const N: usize>(
+    mut bits: u32,
+    t: &[f32; N],
+    det: &[f32; N],
+    v: &[f32; N],
+    w: &[f32; N],
+) -> Option<(usize, TriangleHit)> {
     let mut best: Option<(usize, f32, f32)> = None;
-    for i in (0..N).filter(|i| met[*i]) {
+    while bits != 0 {
+        let i = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
         let (t_signed, det_abs) = if det[i] < 0.0 {
             (-t[i], -det[i])
         } else {
@@ -223,6 +285,66 @@ pub(crate) fn nearest<const N: usize>(
             },
         )
     })
+}
+
+/// `nearest` of eight lanes in AVX2 intrinsics, from the corners as vectors: the same
+/// operations in the same order (no fused products), so the same bits. Lanes whose edge
+/// functions come out zero, which few tests meet, go to the plain test for its second test
+/// in double precision. The compiler had made the plain loops' comparisons a byte a lane.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+pub(crate) fn nearest_avx2(
+    sh: [[std::arch::x86_64::__m256; 3]; 3],
+    tnear: f32,
+    tfar: f32,
+) -> Option<(usize, TriangleHit)> {
+    use std::arch::x86_64::*;
+    let store = |x: __m256| {
+        let mut out = [0.0f32; 8];
+        // SAFETY: `out` holds eight floats.
+        unsafe { _mm256_storeu_ps(out.as_mut_ptr(), x) };
+        out
+    };
+    let [[ax, ay, az], [bx, by, bz], [cx, cy, cz]] = sh;
+    let cross = |p: __m256, q: __m256, r: __m256, s: __m256| {
+        _mm256_sub_ps(_mm256_mul_ps(p, q), _mm256_mul_ps(r, s))
+    };
+    let (u, v, w) = (
+        cross(cx, by, cy, bx),
+        cross(ax, cy, ay, cx),
+        cross(bx, ay, by, ax),
+    );
+    let zero = _mm256_setzero_ps();
+    let each = |f: &dyn Fn(__m256) -> __m256| _mm256_or_ps(_mm256_or_ps(f(u), f(v)), f(w));
+    if _mm256_movemask_ps(each(&|x| _mm256_cmp_ps::<_CMP_EQ_OQ>(x, zero))) != 0 {
+        return nearest(sh.map(|corner| corner.map(store)), tnear, tfar);
+    }
+    let det = _mm256_add_ps(_mm256_add_ps(u, v), w);
+    let t = _mm256_add_ps(
+        _mm256_add_ps(_mm256_mul_ps(u, az), _mm256_mul_ps(v, bz)),
+        _mm256_mul_ps(w, cz),
+    );
+    let outside = _mm256_and_ps(
+        each(&|x| _mm256_cmp_ps::<_CMP_LT_OQ>(x, zero)),
+        each(&|x| _mm256_cmp_ps::<_CMP_GT_OQ>(x, zero)),
+    );
+    // `t` and `det` with the sign of `det` taken off (a zero `det` is not met either way).
+    let sign = _mm256_and_ps(det, _mm256_set1_ps(-0.0));
+    let (t_signed, det_abs) = (_mm256_xor_ps(t, sign), _mm256_xor_ps(det, sign));
+    let within = _mm256_and_ps(
+        _mm256_cmp_ps::<_CMP_GE_OQ>(t_signed, _mm256_mul_ps(_mm256_set1_ps(tnear), det_abs)),
+        _mm256_cmp_ps::<_CMP_LE_OQ>(t_signed, _mm256_mul_ps(_mm256_set1_ps(tfar), det_abs)),
+    );
+    let met = _mm256_andnot_ps(
+        outside,
+        _mm256_and_ps(_mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero), within),
+    );
+    let bits = _mm256_movemask_ps(met) as u32;
+    if bits == 0 {
+        return None;
+    }
+    pick(bits, &store(t), &store(det), &store(v), &store(w))
 }
 
 #[cfg(test)]
@@ -277,8 +399,8 @@ mod tests {
             (g >> 8) as f32 / 16_777_216.0 * 2.0 - 1.0
         };
         for _ in 0..2000 {
-            let mut packet = Packet::default();
-            let used = 1 + (next().abs() * 3.99) as usize;
+            let mut packet = Packet::EMPTY;
+            let used = 1 + (next().abs() * 7.99) as usize;
             let tris: Vec<[[f32; 3]; 3]> = (0..used)
                 .map(|_| std::array::from_fn(|_| std::array::from_fn(|_| next())))
                 .collect();
@@ -292,10 +414,14 @@ mod tests {
                 .enumerate()
                 .filter_map(|(i, t)| r.hit(t, 0.0, f32::INFINITY).map(|h| (i, h)))
                 .min_by(|a, b| a.1.t.total_cmp(&b.1.t));
-            let both = r.hit4(&packet, 0.0, f32::INFINITY);
+            let both = r.hit_packet::<false>(&packet, 0.0, f32::INFINITY);
             assert_eq!(both.map(|(i, _)| i), single.map(|(i, _)| i));
             if let (Some((_, a)), Some((_, b))) = (both, single) {
                 assert_eq!(a, b);
+            }
+            #[cfg(target_arch = "x86_64")]
+            if chiaro_math::cpu::avx2() {
+                assert_eq!(r.hit_packet::<true>(&packet, 0.0, f32::INFINITY), both);
             }
         }
     }
