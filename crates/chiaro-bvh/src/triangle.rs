@@ -287,25 +287,33 @@ fn pick<const N: usize>(
     })
 }
 
+/// `nearest`, kept out of `nearest_avx2`'s body: inlined there, it made that too large for
+/// the compiler to inline into the walk.
+#[cold]
+#[inline(never)]
+fn nearest_cold(sh: [[[f32; 8]; 3]; 3], tnear: f32, tfar: f32) -> Option<(usize, TriangleHit)> {
+    nearest(sh, tnear, tfar)
+}
+
 /// `nearest` of eight lanes in AVX2 intrinsics, from the corners as vectors: the same
 /// operations in the same order (no fused products), so the same bits. Lanes whose edge
 /// functions come out zero, which few tests meet, go to the plain test for its second test
 /// in double precision. The compiler had made the plain loops' comparisons a byte a lane.
+///
+/// # Safety
+/// Only for code compiled for AVX2: always inlined (a call of its own, the compiler's
+/// choice for a function of the feature, cost a twentieth of a coherent ray), it takes the
+/// caller's features.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-#[inline]
-pub(crate) fn nearest_avx2(
+#[inline(always)]
+pub(crate) unsafe fn nearest_avx2(
     sh: [[std::arch::x86_64::__m256; 3]; 3],
     tnear: f32,
     tfar: f32,
 ) -> Option<(usize, TriangleHit)> {
     use std::arch::x86_64::*;
-    let store = |x: __m256| {
-        let mut out = [0.0f32; 8];
-        // SAFETY: `out` holds eight floats.
-        unsafe { _mm256_storeu_ps(out.as_mut_ptr(), x) };
-        out
-    };
+    // SAFETY: a vector of eight floats is eight floats.
+    let store = |x: __m256| unsafe { std::mem::transmute::<__m256, [f32; 8]>(x) };
     let [[ax, ay, az], [bx, by, bz], [cx, cy, cz]] = sh;
     let cross = |p: __m256, q: __m256, r: __m256, s: __m256| {
         _mm256_sub_ps(_mm256_mul_ps(p, q), _mm256_mul_ps(r, s))
@@ -318,7 +326,7 @@ pub(crate) fn nearest_avx2(
     let zero = _mm256_setzero_ps();
     let each = |f: &dyn Fn(__m256) -> __m256| _mm256_or_ps(_mm256_or_ps(f(u), f(v)), f(w));
     if _mm256_movemask_ps(each(&|x| _mm256_cmp_ps::<_CMP_EQ_OQ>(x, zero))) != 0 {
-        return nearest(sh.map(|corner| corner.map(store)), tnear, tfar);
+        return nearest_cold(sh.map(|corner| corner.map(store)), tnear, tfar);
     }
     let det = _mm256_add_ps(_mm256_add_ps(u, v), w);
     let t = _mm256_add_ps(
