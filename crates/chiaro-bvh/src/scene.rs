@@ -335,6 +335,14 @@ impl Accel {
             // SAFETY: the processor has the features `traverse_avx2` is compiled for.
             return unsafe { self.traverse_avx2(ray, any) };
         }
+        self.traverse_plain(ray, any)
+    }
+
+    /// The walk for processors without AVX2, a function of its own: inlined, its frame
+    /// and saved registers made every `traverse` (twice a ray through a lone instance) pay
+    /// for it.
+    #[inline(never)]
+    fn traverse_plain(&self, ray: &Ray, any: bool) -> Option<Hit> {
         self.walk_all::<false>(ray, any)
     }
 
