@@ -98,6 +98,10 @@ impl Node {
 pub(crate) struct BoxRay {
     org: [f32; 3],
     inv: [f32; 3],
+    /// `inv` widened by `FAR_WIDEN`, for the far planes: as many roundings as widening
+    /// each distance (four), and no multiplication after the planes on the way from one
+    /// node to the next.
+    inv_far: [f32; 3],
     /// Per axis, the row of a node's planes the ray enters its boxes by: the greatest
     /// coordinates where the ray runs towards minus, else the least; always below 6.
     near: [usize; 3],
@@ -107,9 +111,7 @@ pub(crate) struct BoxRay {
 }
 
 /// `1 + 2γ(3)` of Ize's robust traversal: widening the far distance by this keeps a ray
-/// from slipping between the rounded slabs of boxes that share a face. The nearest of the
-/// far planes is widened, which rounds as widening each would (rounding is monotonic) for
-/// one multiplication where there were three.
+/// from slipping between the rounded slabs of boxes that share a face.
 const FAR_WIDEN: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 
 impl BoxRay {
@@ -119,6 +121,7 @@ impl BoxRay {
         BoxRay {
             org,
             inv,
+            inv_far: inv.map(|i| i * FAR_WIDEN),
             near: std::array::from_fn(|k| if negative[k] { 3 + k } else { k }),
             far: std::array::from_fn(|k| if negative[k] { k } else { 3 + k }),
             tnear,
@@ -130,7 +133,7 @@ impl BoxRay {
     #[inline(always)]
     pub fn enter(&self, node: &Node, tfar: f32) -> ([f32; WIDTH], u32) {
         let mut near = [self.tnear; WIDTH];
-        let mut far = [tfar; WIDTH];
+        let mut far = [tfar * FAR_WIDEN; WIDTH];
         for k in 0..3 {
             let (a, b) = (&node.rows[self.near[k]], &node.rows[self.far[k]]);
             for i in 0..WIDTH {
@@ -140,13 +143,12 @@ impl BoxRay {
                 // each is one `maxps` or `minps`, where `f32::max` is three instructions.
                 let (t0, t1) = (
                     (a[i] - self.org[k]) * self.inv[k],
-                    (b[i] - self.org[k]) * self.inv[k],
+                    (b[i] - self.org[k]) * self.inv_far[k],
                 );
                 near[i] = if t0 > near[i] { t0 } else { near[i] };
                 far[i] = if t1 < far[i] { t1 } else { far[i] };
             }
         }
-        let far = far.map(|f| f * FAR_WIDEN);
         let mut mask = 0;
         for i in 0..WIDTH {
             mask |= u32::from(near[i] <= far[i]) << i;
@@ -188,7 +190,7 @@ impl BoxRay {
     unsafe fn enter_avx2(&self, node: &Node, tfar: f32) -> ([f32; WIDTH], u32) {
         use std::arch::x86_64::*;
         let mut near = _mm256_set1_ps(self.tnear);
-        let mut far = _mm256_set1_ps(tfar);
+        let mut far = _mm256_set1_ps(tfar * FAR_WIDEN);
         for k in 0..3 {
             // SAFETY: `BoxRay::new` makes every row index below 6, and each row holds
             // eight floats.
@@ -198,13 +200,12 @@ impl BoxRay {
                     _mm256_loadu_ps(node.rows.get_unchecked(self.far[k]).as_ptr()),
                 )
             };
-            let (org, inv) = (_mm256_set1_ps(self.org[k]), _mm256_set1_ps(self.inv[k]));
-            let t0 = _mm256_mul_ps(_mm256_sub_ps(a, org), inv);
-            let t1 = _mm256_mul_ps(_mm256_sub_ps(b, org), inv);
+            let org = _mm256_set1_ps(self.org[k]);
+            let t0 = _mm256_mul_ps(_mm256_sub_ps(a, org), _mm256_set1_ps(self.inv[k]));
+            let t1 = _mm256_mul_ps(_mm256_sub_ps(b, org), _mm256_set1_ps(self.inv_far[k]));
             near = _mm256_max_ps(t0, near);
             far = _mm256_min_ps(t1, far);
         }
-        let far = _mm256_mul_ps(far, _mm256_set1_ps(FAR_WIDEN));
         let met = _mm256_cmp_ps::<_CMP_LE_OQ>(near, far);
         let t = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), near, met);
         let mut out = [0.0f32; WIDTH];
