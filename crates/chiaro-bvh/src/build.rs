@@ -70,22 +70,18 @@ impl PrimRef {
         self.lo[k] + self.hi[k]
     }
 
-    /// The doubled centroid as a box of no size (its fourth lanes mean nothing).
     #[inline]
-    fn centroid(&self) -> PrimRef {
-        let c = std::array::from_fn(|k| self.lo[k] + self.hi[k]);
-        PrimRef { lo: c, hi: c }
+    fn centers2(&self) -> [f32; 3] {
+        std::array::from_fn(|k| self.center2(k))
     }
 }
 
 /// The boxes around `refs`' boxes and around their doubled centroids.
 fn boxes_of(refs: &[PrimRef]) -> (Bounds, Bounds) {
-    let (b, c) = refs
-        .iter()
-        .fold((PrimRef::EMPTY, PrimRef::EMPTY), |(b, c), r| {
-            (b.holding(r), c.holding(&r.centroid()))
-        });
-    (b.bounds(), c.bounds())
+    refs.iter()
+        .fold((Bounds::EMPTY, Bounds::EMPTY), |(b, c), r| {
+            (b.union(r.bounds()), c.with_point(r.centers2()))
+        })
 }
 
 /// The two sides of a split: the boxes around each side's boxes and around each side's
@@ -299,53 +295,6 @@ struct Cut {
     last: usize,
 }
 
-/// A reference's bin along each axis, `bin_of` of its three doubled centroids at once.
-struct Binner {
-    lo: [f32; 3],
-    scale: [f32; 3],
-    top: usize,
-}
-
-impl Binner {
-    fn new(lo: [f32; 3], scale: [f32; 3], top: usize) -> Binner {
-        Binner { lo, scale, top }
-    }
-
-    /// In SSE (every x86-64 has it): the centroids, their offsets and scaling in one
-    /// instruction each, clamped as floats (NaN to 0, as `bin_of`'s conversion does) and
-    /// converted in one, where the compiler made `bin_of` a dozen instructions an axis
-    /// (binning was a third of the build).
-    #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
-    fn bins(&self, r: &PrimRef) -> [usize; 3] {
-        use std::arch::x86_64::*;
-        let [l0, l1, l2] = self.lo;
-        let [s0, s1, s2] = self.scale;
-        // SAFETY: SSE2 is part of x86-64; a reference's lanes are 16-byte aligned.
-        unsafe {
-            let c2 = _mm_add_ps(_mm_load_ps(r.lo.as_ptr()), _mm_load_ps(r.hi.as_ptr()));
-            let t = _mm_mul_ps(
-                _mm_sub_ps(c2, _mm_setr_ps(l0, l1, l2, 0.0)),
-                _mm_setr_ps(s0, s1, s2, 0.0),
-            );
-            // `maxps` gives its second operand where the first is NaN.
-            let t = _mm_min_ps(
-                _mm_max_ps(t, _mm_setzero_ps()),
-                _mm_set1_ps(self.top as f32),
-            );
-            let mut i = [0i32; 4];
-            _mm_storeu_si128(i.as_mut_ptr().cast(), _mm_cvttps_epi32(t));
-            [i[0] as usize, i[1] as usize, i[2] as usize]
-        }
-    }
-
-    #[cfg(not(target_arch = "x86_64"))]
-    #[inline(always)]
-    fn bins(&self, r: &PrimRef) -> [usize; 3] {
-        std::array::from_fn(|k| bin_of(r.center2(k), self.lo[k], self.scale[k], self.top))
-    }
-}
-
 #[inline]
 fn bin_of(c2: f32, lo: f32, scale: f32, top: usize) -> usize {
     // Through `i32`, whose conversion is one instruction and two fixes where `usize`'s is
@@ -363,24 +312,16 @@ fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets
     if scale.iter().all(|s| *s == 0.0) {
         return None;
     }
-    // Two sets of bins, for the references at even and odd places: neighbours in the list
-    // mostly fall in the same bins, and growing one bin twice in a row waits on the store
-    // before.
-    let mut counts = [[[0u32; BINS]; 3]; 2];
-    let mut bins = [[[PrimRef::EMPTY; BINS]; 3]; 2];
-    let binner = Binner::new(lo, scale, top);
-    for (i, r) in refs.iter().enumerate() {
-        let set = i & 1;
-        for (k, b) in binner.bins(r).into_iter().enumerate() {
-            counts[set][k][b] += 1;
-            bins[set][k][b] = bins[set][k][b].holding(r);
+    let mut counts = [[0u32; BINS]; 3];
+    let mut bins = [[PrimRef::EMPTY; BINS]; 3];
+    for r in refs {
+        for k in 0..3 {
+            let b = bin_of(r.center2(k), lo[k], scale[k], top);
+            counts[k][b] += 1;
+            bins[k][b] = bins[k][b].holding(r);
         }
     }
-    let counts: [[u32; BINS]; 3] =
-        std::array::from_fn(|k| std::array::from_fn(|b| counts[0][k][b] + counts[1][k][b]));
-    let boxes: [[Bounds; BINS]; 3] = std::array::from_fn(|k| {
-        std::array::from_fn(|b| bins[0][k][b].holding(&bins[1][k][b]).bounds())
-    });
+    let boxes = bins.map(|axis| axis.map(|b| b.bounds()));
     let parent = bounds.half_area().max(f32::MIN_POSITIVE);
     let mut best: Option<Best> = None;
     for k in (0..3).filter(|k| scale[*k] > 0.0) {
@@ -430,33 +371,23 @@ fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets
 }
 
 /// Puts the references whose centroid bins at or left of the cut first; returns how many,
-/// and the boxes around each side's doubled centroids. Hoare's scheme: only references on
-/// the wrong side move, swapped in pairs (half the moves of sending each right one to the
-/// end), and the centroid boxes grow in four lanes (one `minps` and one `maxps` a
-/// reference, where three lanes took a dozen instructions).
+/// and the boxes around each side's doubled centroids.
 fn partition(refs: &mut [PrimRef], axis: usize, cut: Cut) -> (usize, Bounds, Bounds) {
     let left = |r: &PrimRef| bin_of(r.center2(axis), cut.lo, cut.scale, cut.top) <= cut.last;
-    let (mut on_left, mut on_right) = (PrimRef::EMPTY, PrimRef::EMPTY);
+    let (mut on_left, mut on_right) = (Bounds::EMPTY, Bounds::EMPTY);
     let (mut i, mut j) = (0, refs.len());
-    loop {
-        while i < j && left(&refs[i]) {
-            on_left = on_left.holding(&refs[i].centroid());
+    while i < j {
+        let c = refs[i].centers2();
+        if left(&refs[i]) {
+            on_left = on_left.with_point(c);
             i += 1;
-        }
-        while i < j && !left(&refs[j - 1]) {
-            on_right = on_right.holding(&refs[j - 1].centroid());
+        } else {
+            on_right = on_right.with_point(c);
             j -= 1;
+            refs.swap(i, j);
         }
-        if i == j {
-            return (i, on_left.bounds(), on_right.bounds());
-        }
-        // `refs[i]` belongs on the right and `refs[j - 1]` on the left.
-        refs.swap(i, j - 1);
-        on_left = on_left.holding(&refs[i].centroid());
-        on_right = on_right.holding(&refs[j - 1].centroid());
-        i += 1;
-        j -= 1;
     }
+    (i, on_left, on_right)
 }
 
 /// Writes the eight-wide node for binary node `at` (and its subtree) into `out`; returns
