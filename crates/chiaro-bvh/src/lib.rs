@@ -5,10 +5,10 @@
 //!
 //! The build is a binned surface-area-heuristic binary tree collapsed into eight-wide nodes
 //! (`build`), the node test meets eight boxes at once (`node`), the triangle test is
-//! watertight (`triangle`), and a grid's quads are met eight triangles at a time from
-//! their shared points (`grid`). The heart of the ray tracer, and ours: its one dependency
-//! beyond `chiaro-math` is `rayon` (the renderer's own thread pool), which builds the two
-//! halves of a large split side by side.
+//! watertight and meets a packet of eight at once (`triangle`), and a grid's quads are met
+//! eight triangles at a time from their shared points (`grid`). The heart of the ray
+//! tracer, and ours: its one dependency beyond `chiaro-math` is `rayon` (the renderer's own
+//! thread pool), which builds the two halves of a large split side by side.
 
 mod bounds;
 mod build;
