@@ -301,9 +301,9 @@ fn nearest_cold(sh: [[[f32; 8]; 3]; 3], tnear: f32, tfar: f32) -> Option<(usize,
 /// in double precision. The compiler had made the plain loops' comparisons a byte a lane.
 ///
 /// # Safety
-/// Only for code compiled for AVX2: always inlined (a call of its own, the compiler's
-/// choice for a function of the feature, cost a twentieth of a coherent ray), it takes the
-/// caller's features.
+/// Only for code compiled for AVX2: always inlined, it takes the caller's features (left
+/// to the compiler as a function of the feature, it stayed a call of its own, its nine
+/// vectors passed through memory).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 pub(crate) unsafe fn nearest_avx2(
