@@ -209,14 +209,14 @@ pub(crate) fn nearest<const N: usize>(
         u[i] = cx[i] * by[i] - cy[i] * bx[i];
         v[i] = ax[i] * cy[i] - ay[i] * cx[i];
         w[i] = bx[i] * ay[i] - by[i] * ax[i];
-        zero |= (u[i] == 0.0) | (v[i] == 0.0) | (w[i] == 0.0);
+        zero |= undecided(u[i], v[i], w[i]);
     }
     if zero {
         let d = |p: f32, q: f32, r: f32, s: f32| {
             (f64::from(p) * f64::from(q) - f64::from(r) * f64::from(s)) as f32
         };
         for i in 0..N {
-            if u[i] == 0.0 || v[i] == 0.0 || w[i] == 0.0 {
+            if undecided(u[i], v[i], w[i]) {
                 u[i] = d(cx[i], by[i], cy[i], bx[i]);
                 v[i] = d(ax[i], cy[i], ay[i], cx[i]);
                 w[i] = d(bx[i], ay[i], by[i], ax[i]);
@@ -247,6 +247,19 @@ pub(crate) fn nearest<const N: usize>(
         .enumerate()
         .fold(0u32, |b, (i, m)| b | u32::from(*m) << i);
     pick(bits, &t, &det, &v, &w)
+}
+
+/// Whether a lane's edge functions need the test in double precision: one is exactly
+/// zero, and the others do not already put the ray outside. A difference of two rounded
+/// products that is not zero has the sign of the exact difference (rounding is monotonic),
+/// so two of opposite signs stay so in double precision: the lane misses either way. A
+/// degenerate triangle (two corners one point, as at a sphere's poles) has one function
+/// zero and two of opposite signs for every ray, and had sent every test of its packet to
+/// the plain code.
+#[inline(always)]
+fn undecided(u: f32, v: f32, w: f32) -> bool {
+    let outside = ((u < 0.0) | (v < 0.0) | (w < 0.0)) & ((u > 0.0) | (v > 0.0) | (w > 0.0));
+    ((u == 0.0) | (v == 0.0) | (w == 0.0)) & !outside
 }
 
 /// The nearest of the lanes in `bits` (whose triangles the ray meets within its range):
@@ -296,9 +309,8 @@ fn nearest_cold(sh: [[[f32; 8]; 3]; 3], tnear: f32, tfar: f32) -> Option<(usize,
 }
 
 /// `nearest` of eight lanes in AVX2 intrinsics, from the corners as vectors: the same
-/// operations in the same order (no fused products), so the same bits. Lanes whose edge
-/// functions come out zero, which few tests meet, go to the plain test for its second test
-/// in double precision. The compiler had made the plain loops' comparisons a byte a lane.
+/// operations in the same order (no fused products), so the same bits. Lanes `undecided`,
+/// which few tests meet, go to the plain test for its second test in double precision. The compiler had made the plain loops' comparisons a byte a lane.
 ///
 /// # Safety
 /// Only for code compiled for AVX2: always inlined, it takes the caller's features (left
@@ -325,17 +337,19 @@ pub(crate) unsafe fn nearest_avx2(
     );
     let zero = _mm256_setzero_ps();
     let each = |f: &dyn Fn(__m256) -> __m256| _mm256_or_ps(_mm256_or_ps(f(u), f(v)), f(w));
-    if _mm256_movemask_ps(each(&|x| _mm256_cmp_ps::<_CMP_EQ_OQ>(x, zero))) != 0 {
+    let outside = _mm256_and_ps(
+        each(&|x| _mm256_cmp_ps::<_CMP_LT_OQ>(x, zero)),
+        each(&|x| _mm256_cmp_ps::<_CMP_GT_OQ>(x, zero)),
+    );
+    // `undecided`, in all lanes.
+    let zeros = each(&|x| _mm256_cmp_ps::<_CMP_EQ_OQ>(x, zero));
+    if _mm256_movemask_ps(_mm256_andnot_ps(outside, zeros)) != 0 {
         return nearest_cold(sh.map(|corner| corner.map(store)), tnear, tfar);
     }
     let det = _mm256_add_ps(_mm256_add_ps(u, v), w);
     let t = _mm256_add_ps(
         _mm256_add_ps(_mm256_mul_ps(u, az), _mm256_mul_ps(v, bz)),
         _mm256_mul_ps(w, cz),
-    );
-    let outside = _mm256_and_ps(
-        each(&|x| _mm256_cmp_ps::<_CMP_LT_OQ>(x, zero)),
-        each(&|x| _mm256_cmp_ps::<_CMP_GT_OQ>(x, zero)),
     );
     // `t` and `det` with the sign of `det` taken off (a zero `det` is not met either way).
     let sign = _mm256_and_ps(det, _mm256_set1_ps(-0.0));
@@ -409,8 +423,16 @@ mod tests {
         for _ in 0..2000 {
             let mut packet = Packet::EMPTY;
             let used = 1 + (next().abs() * 7.99) as usize;
+            // A fifth of them degenerate, two corners one point, as at a sphere's poles.
             let tris: Vec<[[f32; 3]; 3]> = (0..used)
-                .map(|_| std::array::from_fn(|_| std::array::from_fn(|_| next())))
+                .map(|_| {
+                    let mut t: [[f32; 3]; 3] =
+                        std::array::from_fn(|_| std::array::from_fn(|_| next()));
+                    if next() > 0.6 {
+                        t[1] = t[0];
+                    }
+                    t
+                })
                 .collect();
             for (lane, t) in tris.iter().enumerate() {
                 packet.set(lane, t);

@@ -281,12 +281,7 @@ impl Surface {
     /// counts as well as a quadric swept through 360 degrees.
     pub fn closed(&self) -> [bool; 2] {
         let at = |k: usize| k as f32 / (SEAM_POINTS - 1) as f32;
-        let size = (0..SEAM_POINTS)
-            .flat_map(|j| (0..SEAM_POINTS).map(move |i| (at(i), at(j))))
-            .map(|(u, v)| self.eval(u, v).p)
-            .fold(0.0f32, |m, p| {
-                m.max(p.x.abs()).max(p.y.abs()).max(p.z.abs())
-            });
+        let size = self.size();
         let same = |a: Point3, b: Point3| (a - b).length() <= SEAM_TOLERANCE * size.max(1e-30);
         [
             (0..SEAM_POINTS).all(|j| same(self.eval(0.0, at(j)).p, self.eval(1.0, at(j)).p)),
@@ -294,6 +289,60 @@ impl Surface {
         ]
     }
 }
+
+impl Surface {
+    /// Whether the surface closes around a volume, as a full sphere or a full torus does,
+    /// and if so the way its parametric normals (`dPdu × dPdv`) point: 1 out of the volume,
+    /// -1 into it (a negative `thetamax` turns them). It closes where it is closed across
+    /// both parameters, or across one with each edge of the other shrunk to a point (a
+    /// sphere's poles); the way is the sign of its volume, a third of the flux of its
+    /// points through it (the divergence theorem). A closed surface with no volume (a
+    /// patch folded flat onto itself) has no way out, and no inside.
+    pub fn encloses(&self) -> Option<f32> {
+        let at = |k: usize| k as f32 / (SEAM_POINTS - 1) as f32;
+        let size = self.size();
+        let same = |a: Point3, b: Point3| (a - b).length() <= SEAM_TOLERANCE * size.max(1e-30);
+        let point_u =
+            |u: f32| (0..SEAM_POINTS).all(|j| same(self.eval(u, at(j)).p, self.eval(u, 0.0).p));
+        let point_v =
+            |v: f32| (0..SEAM_POINTS).all(|i| same(self.eval(at(i), v).p, self.eval(0.0, v).p));
+        let shut = match self.closed() {
+            [true, true] => true,
+            [true, false] => point_v(0.0) && point_v(1.0),
+            [false, true] => point_u(0.0) && point_u(1.0),
+            [false, false] => false,
+        };
+        if !shut {
+            return None;
+        }
+        let cells = VOLUME_CELLS as f32;
+        let mut volume = 0.0f64;
+        for j in 0..VOLUME_CELLS {
+            for i in 0..VOLUME_CELLS {
+                let s = self.eval((i as f32 + 0.5) / cells, (j as f32 + 0.5) / cells);
+                let n = s.dpdu.cross(s.dpdv);
+                volume += f64::from(n.x * s.p.x + n.y * s.p.y + n.z * s.p.z);
+            }
+        }
+        let volume = volume / 3.0 / f64::from(cells * cells);
+        // Of the order of its size cubed when it holds anything at all.
+        (volume.abs() > 1e-3 * f64::from(size).powi(3)).then_some(volume.signum() as f32)
+    }
+
+    /// The largest coordinate of a lattice of its points: how large it is.
+    fn size(&self) -> f32 {
+        let at = |k: usize| k as f32 / (SEAM_POINTS - 1) as f32;
+        (0..SEAM_POINTS)
+            .flat_map(|j| (0..SEAM_POINTS).map(move |i| (at(i), at(j))))
+            .map(|(u, v)| self.eval(u, v).p)
+            .fold(0.0f32, |m, p| {
+                m.max(p.x.abs()).max(p.y.abs()).max(p.z.abs())
+            })
+    }
+}
+
+/// Cells across each parameter where `encloses` sums the flux: its sign is all it needs.
+const VOLUME_CELLS: usize = 8;
 
 /// Points along each edge compared to find a seam.
 const SEAM_POINTS: usize = 5;
@@ -422,13 +471,6 @@ mod tests {
         assert_eq!(sphere(360.0).closed(), [true, false]);
         assert_eq!(sphere(-360.0).closed(), [true, false]);
         assert_eq!(sphere(300.0).closed(), [false, false]);
-        let torus = |phimax| Surface::Torus {
-            major: 3.0,
-            minor: 1.0,
-            phimin: 0.0,
-            phimax,
-            thetamax: 360.0,
-        };
         assert_eq!(torus(360.0).closed(), [true, true]);
         assert_eq!(torus(180.0).closed(), [true, false]);
         // A bilinear patch whose far edge is its near one: a flattened tube.
@@ -442,5 +484,45 @@ mod tests {
             corners: [a, b, Point3::new(0.0, 1.0, 0.0), Point3::new(1.0, 1.0, 0.0)],
         };
         assert_eq!(flat.closed(), [false, false]);
+    }
+
+    /// A torus of radii 3 and 1 swept through `phimax` degrees about its tube.
+    fn torus(phimax: f32) -> Surface {
+        Surface::Torus {
+            major: 3.0,
+            minor: 1.0,
+            phimin: 0.0,
+            phimax,
+            thetamax: 360.0,
+        }
+    }
+
+    #[test]
+    fn a_full_sphere_or_torus_encloses_a_volume_and_knows_its_outside() {
+        let sphere = |zmin, thetamax| Surface::Sphere {
+            radius: 2.0,
+            zmin,
+            zmax: 2.0,
+            thetamax,
+        };
+        // The spec's quadrics turn their normals out for a positive sweep.
+        assert_eq!(sphere(-2.0, 360.0).encloses(), Some(1.0));
+        assert_eq!(sphere(-2.0, -360.0).encloses(), Some(-1.0));
+        assert_eq!(sphere(-1.0, 360.0).encloses(), None, "open at the bottom");
+        assert_eq!(sphere(-2.0, 300.0).encloses(), None, "a wedge cut out");
+        assert!(torus(360.0).encloses().is_some());
+        assert_eq!(torus(180.0).encloses(), None);
+        let cylinder = Surface::Cylinder {
+            radius: 1.0,
+            zmin: -1.0,
+            zmax: 1.0,
+            thetamax: 360.0,
+        };
+        assert_eq!(cylinder.encloses(), None, "open at both ends");
+        let (a, b) = (Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0));
+        let tube = Surface::Bilinear {
+            corners: [a, b, a, b],
+        };
+        assert_eq!(tube.encloses(), None, "closed, but flat");
     }
 }

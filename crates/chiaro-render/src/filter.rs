@@ -109,16 +109,17 @@ impl Filter {
                 }
             }
         }
-        let sums = ranges
-            .iter()
-            .map(|&(first, end)| weights[first..end].iter().map(|(_, w)| w).sum())
+        let ranges = ranges
+            .into_iter()
+            .map(|(first, end): (usize, usize)| {
+                (first, end, weights[first..end].iter().map(|(_, w)| w).sum())
+            })
             .collect();
         Spread {
             reach: (rx, ry),
             sx: jitter.sx,
             weights,
             ranges,
-            sums,
             placed: Mutex::new(Vec::new()),
         }
     }
@@ -140,18 +141,17 @@ type Placed = Arc<Vec<(u32, f32)>>;
 pub struct Spread {
     reach: (usize, usize),
     /// The samples that count and their weights, per pattern and offset `(dx, dy)` from
-    /// the pixel filtered (rows from `-reach.1`, `dx` fastest): `ranges` of `weights`.
+    /// the pixel filtered (rows from `-reach.1`, `dx` fastest): `ranges` of `weights`,
+    /// each with the sum of its weights, so a pixel's total takes one addition per
+    /// neighbour instead of one per sample.
     weights: Vec<(usize, f32)>,
-    ranges: Vec<(usize, usize)>,
+    ranges: Vec<(usize, usize, f32)>,
     /// Samples across a pixel.
     sx: usize,
     /// `weights` with each sample's cell from its pixel's first, for the rows of cells
     /// that sample buffers have had (a frame's buckets have one or two widths): the
     /// filter's inner loop then reads a cell and a weight and adds.
     placed: Mutex<Vec<(usize, Placed)>>,
-    /// The sum of each range's weights, so a pixel's total takes one addition per
-    /// neighbour instead of one per sample.
-    sums: Vec<f32>,
 }
 
 impl Spread {
@@ -182,44 +182,80 @@ impl Spread {
             = apply_rgba_here, apply_rgba_avx2
     }
 
-    /// The body of `apply_rgba`, compiled once per instruction set.
+    /// The body of `apply_rgba`, compiled once per instruction set. Its own loops rather
+    /// than `each_pixel`'s closures: the hottest part of filtering a frame, where the
+    /// sources' places came to as many instructions as the samples' sums.
     #[inline(always)]
     fn apply_rgba_here<const WIDE: bool>(
         &self,
         samples: &Samples,
         values: &[[f32; 4]],
-        rect: [usize; 4],
+        [x0, y0, width, height]: [usize; 4],
     ) -> Vec<f32> {
-        let [_, _, width, height] = rect;
         let mut out = vec![0.0; width * height * 4];
-        self.each_pixel(samples, rect, |at, sources| {
-            let mut sum = [[0.0f32; 4]; 2];
-            let total = sources.each(|base, weights| {
-                let cells = &values[base..];
-                let mut pairs = weights.chunks_exact(2);
-                for pair in &mut pairs {
-                    for (acc, &(k, w)) in sum.iter_mut().zip(pair) {
-                        let v = &cells[k as usize];
-                        for q in 0..4 {
-                            acc[q] += w * v[q];
+        let placed = self.placed(samples.row());
+        let (rx, ry) = (self.reach.0 as isize, self.reach.1 as isize);
+        let across = 2 * self.reach.0 + 1;
+        let offsets = across * (2 * self.reach.1 + 1);
+        let (ax, ay) = (samples.x0, samples.y0);
+        let (bx, by) = (ax + samples.width as isize, ay + samples.height as isize);
+        // Cells from one pixel to the next across, and down.
+        let (sx, band) = (samples.sx, samples.sy * samples.row());
+        // A pixel's weights reach its own cells only (`placed`), the last of the last pixel
+        // being the last of `values`: with this, no read below goes past the end.
+        assert!(values.len() >= band * samples.height && self.ranges.len() >= PATTERNS * offsets);
+        for y in y0..y0 + height {
+            let py = y as isize;
+            let rows = (py - ry).max(ay)..(py + ry + 1).min(by);
+            for x in x0..x0 + width {
+                let px = x as isize;
+                let columns = (px - rx).max(ax)..(px + rx + 1).min(bx);
+                let mut sum = [[0.0f32; 4]; 2];
+                let mut total = 0.0;
+                for ny in rows.clone() {
+                    let line = (ny - ay) as usize;
+                    let patterns = samples.patterns(ny);
+                    let first_offset = (ny - py + ry) as usize * across;
+                    for nx in columns.clone() {
+                        let column = (nx - ax) as usize;
+                        let range =
+                            patterns[column] * offsets + first_offset + (nx - px + rx) as usize;
+                        // SAFETY: a pattern is below `PATTERNS` and the offset below
+                        // `offsets`, within `ranges` (asserted above).
+                        let &(first, end, weight) = unsafe { self.ranges.get_unchecked(range) };
+                        total += weight;
+                        let base = line * band + column * sx;
+                        let cell = |k: u32| {
+                            // SAFETY: the neighbour's own cells, within `values` (above).
+                            unsafe { values.get_unchecked(base + k as usize) }
+                        };
+                        let mut pairs = placed[first..end].chunks_exact(2);
+                        for pair in &mut pairs {
+                            for (acc, &(k, w)) in sum.iter_mut().zip(pair) {
+                                let v = cell(k);
+                                for q in 0..4 {
+                                    acc[q] += w * v[q];
+                                }
+                            }
+                        }
+                        for &(k, w) in pairs.remainder() {
+                            let v = cell(k);
+                            for q in 0..4 {
+                                sum[0][q] += w * v[q];
+                            }
                         }
                     }
                 }
-                for &(k, w) in pairs.remainder() {
-                    let v = &cells[k as usize];
+                if total != 0.0 {
+                    let at = ((y - y0) * width + (x - x0)) * 4;
+                    // One slice, so the four channels are one vector add and divide.
+                    let pixel: &mut [f32; 4] = (&mut out[at..at + 4]).try_into().unwrap();
                     for q in 0..4 {
-                        sum[0][q] += w * v[q];
+                        pixel[q] = (sum[0][q] + sum[1][q]) / total;
                     }
                 }
-            });
-            if total != 0.0 {
-                // One slice, so the four channels are one vector add and divide.
-                let pixel: &mut [f32; 4] = (&mut out[at * 4..at * 4 + 4]).try_into().unwrap();
-                for q in 0..4 {
-                    pixel[q] = (sum[0][q] + sum[1][q]) / total;
-                }
             }
-        });
+        }
         out
     }
 
@@ -325,9 +361,9 @@ impl Sources<'_> {
     fn each(&self, mut add: impl FnMut(usize, &[(u32, f32)])) -> f32 {
         let mut total = 0.0;
         self.pixels(|base, range| {
-            let (first, end) = self.spread.ranges[range];
+            let (first, end, sum) = self.spread.ranges[range];
             add(base, &self.placed[first..end]);
-            total += self.spread.sums[range];
+            total += sum;
         });
         total
     }

@@ -193,21 +193,13 @@ struct Shading {
 impl Shading {
     fn new(grid: &ShadedGrid, k: &[usize; 4]) -> Shading {
         let n = grid.nu * grid.nv;
-        // Built out rather than by `map` or a closure per corner, which stayed calls.
-        let at = |v: &[f32]| {
-            let (r, g, b) = (&v[..n], &v[n..2 * n], &v[2 * n..3 * n]);
-            [
-                [r[k[0]], g[k[0]], b[k[0]]],
-                [r[k[1]], g[k[1]], b[k[1]]],
-                [r[k[2]], g[k[2]], b[k[2]]],
-                [r[k[3]], g[k[3]], b[k[3]]],
-            ]
-        };
-        let colour = at(&grid.ci);
-        let opacity = if grid.oi.is_empty() {
-            [[1.0; 3]; 4]
+        let colour = corners(&grid.ci, n, k);
+        // Most grids are opaque all over, and say so by having no opacities.
+        let (opacity, opaque) = if grid.oi.is_empty() {
+            ([[1.0; 3]; 4], true)
         } else {
-            at(&grid.oi)
+            let o = corners(&grid.oi, n, k);
+            (o, o.iter().flatten().all(|o| *o >= 1.0))
         };
         let colour = if grid.constant {
             [colour[0]; 4]
@@ -216,7 +208,7 @@ impl Shading {
         };
         Shading {
             opacity,
-            opaque: opacity.iter().flatten().all(|o| *o >= 1.0),
+            opaque,
             planes: planes(&colour),
         }
     }
@@ -250,6 +242,19 @@ impl Shading {
             })
         }
     }
+}
+
+/// A colour's values at a micropolygon's corners `k`, from its three planes of `n`.
+/// Built out rather than by `map` or a closure per corner, which stayed calls.
+#[inline(always)]
+fn corners(v: &[f32], n: usize, k: &[usize; 4]) -> [[f32; 3]; 4] {
+    let (r, g, b) = (&v[..n], &v[n..2 * n], &v[2 * n..3 * n]);
+    [
+        [r[k[0]], g[k[0]], b[k[0]]],
+        [r[k[1]], g[k[1]], b[k[1]]],
+        [r[k[2]], g[k[2]], b[k[2]]],
+        [r[k[3]], g[k[3]], b[k[3]]],
+    ]
 }
 
 /// Each lane's place among `LANES`, to tell those past the end of a row of cells.

@@ -27,6 +27,10 @@ pub struct Primitive<'a> {
     pub surface: &'a Instance,
     pub displacement: Option<&'a Instance>,
     pub lights: &'a [Light],
+    /// Where it closes around a volume that hides its own far side from the eye
+    /// (`unseen::shell`): the side its parametric normals point to in camera space, 1
+    /// out of the volume, -1 into it.
+    pub shell: Option<f32>,
 }
 
 /// The renderer's answers while a grid shades: its lights, then whatever the frame knows.
@@ -235,7 +239,7 @@ pub(crate) fn started<'i>(instance: &'i Instance, n: usize, report: &mut Report)
 }
 
 /// Whether a shader writes the global `name`.
-fn writes(instance: &Instance, name: &str) -> bool {
+pub(crate) fn writes(instance: &Instance, name: &str) -> bool {
     let program = instance.shader.program();
     program.globals.iter().any(|g| g.name == name && g.written)
 }
@@ -654,7 +658,9 @@ impl Hider<'_> {
                     p: &stitched,
                     ng: &ng,
                 };
-                grid.hidden = self.hidden_points(&placed, a, hides);
+                // The far side of a shell only on a grid of one block, a piece of it.
+                let shell = prim.shell.filter(|_| rows == d.nv);
+                grid.hidden = self.hidden_points(&placed, a, shell, hides);
                 buffers::give(stitched);
             }
         }

@@ -162,14 +162,17 @@ fn hash(x: u64, y: u64, k: u64, axis: u64) -> f32 {
 pub struct Jitter {
     pub sx: usize,
     pub sy: usize,
-    /// `sx · sy` offsets in [0, 1)² per pattern, sample `k` in cell `(k % sx, k / sx)`.
-    offsets: Vec<(f32, f32)>,
+    /// `sx · sy` offsets in [0, 1)² per pattern, sample `k` in cell `(k % sx, k / sx)`,
+    /// across and down apart: a row of a pixel's cells is then `sx` consecutive floats of
+    /// each, which `Samples::reset` adds to the pixel's corner a vector at a time.
+    across: Vec<f32>,
+    down: Vec<f32>,
 }
 
 impl Jitter {
     pub fn new(sx: usize, sy: usize) -> Jitter {
         let (sx, sy) = (sx.max(1), sy.max(1));
-        let offsets = (0..PATTERNS * sx * sy)
+        let (across, down) = (0..PATTERNS * sx * sy)
             .map(|n| {
                 let (p, k) = ((n / (sx * sy)) as u64, n % (sx * sy));
                 let (i, j) = (k % sx, k / sx);
@@ -178,8 +181,13 @@ impl Jitter {
                     (j as f32 + hash(p, 0, k as u64, 1)) / sy as f32,
                 )
             })
-            .collect();
-        Jitter { sx, sy, offsets }
+            .unzip();
+        Jitter {
+            sx,
+            sy,
+            across,
+            down,
+        }
     }
 
     /// The pattern pixel `(x, y)` takes.
@@ -191,7 +199,43 @@ impl Jitter {
     /// Sample `k`'s offset in its pixel under pattern `p`.
     #[inline]
     pub fn offset(&self, p: usize, k: usize) -> (f32, f32) {
-        self.offsets[p * self.sx * self.sy + k]
+        let at = p * self.sx * self.sy + k;
+        (self.across[at], self.down[at])
+    }
+}
+
+/// Puts a row of cells (row `j` of each pixel of `line`, whose patterns it gives) at the
+/// pixels from `(x0, y)` on. `SX` is the cells across a pixel where known when compiled
+/// (four, the everyday `PixelSamples 4 4`: one vector add a pixel), 0 where not.
+#[inline(always)]
+fn place<const SX: usize>(
+    jitter: &Jitter,
+    line: &[usize],
+    j: usize,
+    (x0, y): (f32, f32),
+    (xs, ys): (&mut [f32], &mut [f32]),
+) {
+    let sx = if SX == 0 { jitter.sx } else { SX };
+    // The tables as slices held in registers: read through `jitter` after each store,
+    // their places were loaded again for every pixel.
+    let (across, down, per) = (&jitter.across[..], &jitter.down[..], jitter.sy * sx);
+    let (xs, ys) = (&mut xs[..line.len() * sx], &mut ys[..line.len() * sx]);
+    for (px, &p) in line.iter().enumerate() {
+        let (x, first, at) = (x0 + px as f32, p * per + j * sx, px * sx);
+        if SX == 0 {
+            for q in 0..sx {
+                xs[at + q] = x + across[first + q];
+                ys[at + q] = y + down[first + q];
+            }
+        } else {
+            // As arrays of a length known, the additions are one vector instruction each.
+            let add = |to: &mut [f32], from: &[f32], by: f32| {
+                let from: [f32; SX] = from[first..first + SX].try_into().unwrap();
+                to[at..at + SX].copy_from_slice(&from.map(|v| v + by));
+            };
+            add(xs, across, x);
+            add(ys, down, y);
+        }
     }
 }
 
@@ -262,17 +306,15 @@ impl Samples {
         let rows = xs
             .chunks_exact_mut(row.max(1))
             .zip(ys.chunks_exact_mut(row.max(1)));
+        let jitter = &self.jitter;
         for (cy, (xs, ys)) in rows.enumerate() {
             let (py, j) = (cy / sy, cy % sy);
             let line = &self.patterns[py * width..(py + 1) * width];
             let y = (y0 + py as isize) as f32;
-            let pixels = xs.chunks_exact_mut(sx).zip(ys.chunks_exact_mut(sx));
-            for (px, ((xs, ys), &p)) in pixels.zip(line).enumerate() {
-                let x = (x0 + px as isize) as f32;
-                let offsets = &self.jitter.offsets[(p * sy + j) * sx..][..sx];
-                for ((cx, cy), (ox, oy)) in xs.iter_mut().zip(ys.iter_mut()).zip(offsets) {
-                    (*cx, *cy) = (x + ox, y + oy);
-                }
+            if sx == 4 {
+                place::<4>(jitter, line, j, (x0 as f32, y), (xs, ys));
+            } else {
+                place::<0>(jitter, line, j, (x0 as f32, y), (xs, ys));
             }
         }
         // A cell's opaque surface is read only where its depth is finite.
@@ -363,6 +405,13 @@ impl Samples {
     #[inline]
     pub fn pattern(&self, x: isize, y: isize) -> usize {
         self.patterns[(y - self.y0) as usize * self.width + (x - self.x0) as usize]
+    }
+
+    /// The patterns of a row of pixels (inside the rectangle), from its first pixel on.
+    #[inline]
+    pub fn patterns(&self, y: isize) -> &[usize] {
+        let at = (y - self.y0) as usize * self.width;
+        &self.patterns[at..at + self.width]
     }
 
     /// Samples per pixel.

@@ -154,12 +154,20 @@ impl Renderer {
         let start = Instant::now();
         let prims: Vec<Primitive<'_>> = queued
             .iter()
-            .map(|q| Primitive {
-                attributes: &q.attributes,
-                object_to_camera: q.object_to_camera,
-                surface: &q.surface,
-                displacement: q.attributes.displacement.as_ref(),
-                lights: &q.lights,
+            .zip(&pieces)
+            .map(|(q, pieces)| {
+                let prim = Primitive {
+                    attributes: &q.attributes,
+                    object_to_camera: q.object_to_camera,
+                    surface: &q.surface,
+                    displacement: q.attributes.displacement.as_ref(),
+                    lights: &q.lights,
+                    shell: None,
+                };
+                Primitive {
+                    shell: crate::unseen::shell(&prim, pieces, &camera),
+                    ..prim
+                }
             })
             .collect();
         let channels = channels(options, &prims);
