@@ -5,6 +5,7 @@
 use std::ops::Range;
 use std::sync::{Arc, Mutex, PoisonError};
 
+use crate::lanes::F8;
 use crate::samples::{Jitter, Samples, PATTERNS};
 
 /// A `PixelFilter` with its widths.
@@ -133,8 +134,64 @@ impl Filter {
     }
 }
 
-/// A spread's weights with each sample's cell from its pixel's first, as `(cell, weight)`.
-type Placed = Arc<Vec<(u32, f32)>>;
+/// A spread's weights placed for one width of sample buffer (`Spread::placed`).
+type Placed = Arc<PlacedWeights>;
+
+/// A spread's weights with each sample's cell from its pixel's first: one by one as
+/// `(cell, weight)` (`cells`, by `Spread::ranges`), and for colour and alpha also two
+/// cells beside each other at a time (`paired`).
+struct PlacedWeights {
+    cells: Vec<(u32, f32)>,
+    paired: Paired,
+}
+
+/// The weights of cells side by side taken two at a time, as a cell's four channels are
+/// a vector of eight with its neighbour's: each pair's first cell and the place of its
+/// eight weights in `lanes` (each weight four times); the cells left over alone. By
+/// pattern and offset as `Spread::ranges`: `(pairs, singles)` ranges of each.
+struct Paired {
+    pairs: Vec<(u32, u32)>,
+    lanes: Vec<f32>,
+    singles: Vec<(u32, f32)>,
+    /// With the sum of each range's weights.
+    ranges: Vec<([u32; 4], f32)>,
+}
+
+impl Paired {
+    /// The pairs and singles of `cells`, weights by `ranges` (a range's cells in order, all
+    /// of one pixel): two cells make a pair where the second follows the first in the
+    /// sample buffer.
+    fn new(cells: &[(u32, f32)], ranges: &[(usize, usize, f32)]) -> Paired {
+        let mut paired = Paired {
+            pairs: Vec::new(),
+            lanes: Vec::new(),
+            singles: Vec::new(),
+            ranges: Vec::with_capacity(ranges.len()),
+        };
+        for &(first, end, sum) in ranges {
+            let (pairs, singles) = (paired.pairs.len() as u32, paired.singles.len() as u32);
+            let mut rest = &cells[first..end];
+            while let Some((&(k, w), after)) = rest.split_first() {
+                match after.first() {
+                    Some(&(next, v)) if next == k + 1 => {
+                        paired.pairs.push((k, paired.lanes.len() as u32));
+                        paired.lanes.extend([w, w, w, w, v, v, v, v]);
+                        rest = &after[1..];
+                    }
+                    _ => {
+                        paired.singles.push((k, w));
+                        rest = after;
+                    }
+                }
+            }
+            let ends = [paired.pairs.len() as u32, paired.singles.len() as u32];
+            paired
+                .ranges
+                .push(([pairs, ends[0], singles, ends[1]], sum));
+        }
+        paired
+    }
+}
 
 /// A filter's weights for the samples of each jitter pattern at each pixel offset, so
 /// filtering is multiplying and adding.
@@ -162,22 +219,23 @@ impl Spread {
             return Arc::clone(cells);
         }
         let sx = self.sx;
-        let cells: Placed = Arc::new(
-            self.weights
-                .iter()
-                .map(|&(k, w)| (((k / sx) * row + k % sx) as u32, w))
-                .collect(),
-        );
-        placed.push((row, Arc::clone(&cells)));
-        cells
+        let cells: Vec<(u32, f32)> = self
+            .weights
+            .iter()
+            .map(|&(k, w)| (((k / sx) * row + k % sx) as u32, w))
+            .collect();
+        let paired = Paired::new(&cells, &self.ranges);
+        let placed_weights: Placed = Arc::new(PlacedWeights { cells, paired });
+        placed.push((row, Arc::clone(&placed_weights)));
+        placed_weights
     }
 
     crate::cpu::dispatched! {
         /// Filters the resolved colour and alpha of a rectangle's samples (in `samples`' cell
         /// order) into the pixels of the rectangle `x0, y0, width, height` of the image, which
         /// should lie inside it with the filter's reach (a pixel whose reach the samples miss
-        /// is weighed by those there are): four floats per pixel. Two sums take the samples in
-        /// turn, so adding one need not wait for the previous.
+        /// is weighed by those there are): four floats per pixel, the samples taken two at a
+        /// time where they lie side by side (`Paired`), a vector of eight floats.
         pub fn apply_rgba(&self, samples: &Samples, values: &[[f32; 4]], rect: [usize; 4]) -> Vec<f32>
             = apply_rgba_here, apply_rgba_avx2
     }
@@ -194,6 +252,7 @@ impl Spread {
     ) -> Vec<f32> {
         let mut out = vec![0.0; width * height * 4];
         let placed = self.placed(samples.row());
+        let paired = &placed.paired;
         let (rx, ry) = (self.reach.0 as isize, self.reach.1 as isize);
         let across = 2 * self.reach.0 + 1;
         let offsets = across * (2 * self.reach.1 + 1);
@@ -201,16 +260,24 @@ impl Spread {
         let (bx, by) = (ax + samples.width as isize, ay + samples.height as isize);
         // Cells from one pixel to the next across, and down.
         let (sx, band) = (samples.sx, samples.sy * samples.row());
-        // A pixel's weights reach its own cells only (`placed`), the last of the last pixel
-        // being the last of `values`: with this, no read below goes past the end.
-        assert!(values.len() >= band * samples.height && self.ranges.len() >= PATTERNS * offsets);
+        let flat: &[f32] = bytemuck::cast_slice(values);
+        // By construction (`Paired::new`) a pair's two cells are two of one pixel's, whose
+        // last is at most the last of `values` (checked here), its weights eight of
+        // `lanes`, and a range's pairs and singles within their lists; the ranges are one
+        // per pattern and offset. The loads below read within them all.
+        assert!(
+            flat.len() >= 4 * band * samples.height && paired.ranges.len() == PATTERNS * offsets
+        );
         for y in y0..y0 + height {
             let py = y as isize;
             let rows = (py - ry).max(ay)..(py + ry + 1).min(by);
             for x in x0..x0 + width {
                 let px = x as isize;
                 let columns = (px - rx).max(ax)..(px + rx + 1).min(bx);
-                let mut sum = [[0.0f32; 4]; 2];
+                // Two sums of pairs take them in turn, so adding one need not wait for the
+                // previous; cells alone have their own.
+                let (mut even, mut odd) = (F8::<WIDE>::splat(0.0), F8::<WIDE>::splat(0.0));
+                let mut alone = [0.0f32; 4];
                 let mut total = 0.0;
                 for ny in rows.clone() {
                     let line = (ny - ay) as usize;
@@ -221,37 +288,49 @@ impl Spread {
                         let range =
                             patterns[column] * offsets + first_offset + (nx - px + rx) as usize;
                         // SAFETY: a pattern is below `PATTERNS` and the offset below
-                        // `offsets`, within `ranges` (asserted above).
-                        let &(first, end, weight) = unsafe { self.ranges.get_unchecked(range) };
+                        // `offsets`: within `ranges`, whose ranges lie within their lists
+                        // (above).
+                        let &([p0, p1, s0, s1], weight) =
+                            unsafe { paired.ranges.get_unchecked(range) };
                         total += weight;
                         let base = line * band + column * sx;
-                        let cell = |k: u32| {
-                            // SAFETY: the neighbour's own cells, within `values` (above).
-                            unsafe { values.get_unchecked(base + k as usize) }
-                        };
-                        let mut pairs = placed[first..end].chunks_exact(2);
-                        for pair in &mut pairs {
-                            for (acc, &(k, w)) in sum.iter_mut().zip(pair) {
-                                let v = cell(k);
-                                for q in 0..4 {
-                                    acc[q] += w * v[q];
-                                }
+                        let pair = |&(k, at): &(u32, u32)| {
+                            let (cell, at) = (4 * (base + k as usize), at as usize);
+                            // SAFETY: within both (above).
+                            unsafe {
+                                F8::load_unchecked(&paired.lanes, at)
+                                    * F8::load_unchecked(flat, cell)
                             }
+                        };
+                        // SAFETY: the range's pairs lie within the list (above).
+                        let mut pairs =
+                            unsafe { paired.pairs.get_unchecked(p0 as usize..p1 as usize) }
+                                .chunks_exact(2);
+                        for two in &mut pairs {
+                            even = even + pair(&two[0]);
+                            odd = odd + pair(&two[1]);
                         }
-                        for &(k, w) in pairs.remainder() {
-                            let v = cell(k);
+                        if let [last] = pairs.remainder() {
+                            even = even + pair(last);
+                        }
+                        // SAFETY: as its pairs, its singles (above).
+                        let singles =
+                            unsafe { paired.singles.get_unchecked(s0 as usize..s1 as usize) };
+                        for &(k, w) in singles {
+                            let v = &values[base + k as usize];
                             for q in 0..4 {
-                                sum[0][q] += w * v[q];
+                                alone[q] += w * v[q];
                             }
                         }
                     }
                 }
                 if total != 0.0 {
                     let at = ((y - y0) * width + (x - x0)) * 4;
+                    let sums = (even + odd).to_array();
                     // One slice, so the four channels are one vector add and divide.
                     let pixel: &mut [f32; 4] = (&mut out[at..at + 4]).try_into().unwrap();
                     for q in 0..4 {
-                        pixel[q] = (sum[0][q] + sum[1][q]) / total;
+                        pixel[q] = (sums[q] + sums[4 + q] + alone[q]) / total;
                     }
                 }
             }
@@ -310,7 +389,7 @@ impl Spread {
                 let sources = Sources {
                     spread: self,
                     samples,
-                    placed: &placed,
+                    placed: &placed.cells,
                     x: px,
                     y: py,
                     columns: (px - rx).max(ax)..(px + rx + 1).min(bx),

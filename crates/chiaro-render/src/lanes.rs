@@ -141,6 +141,23 @@ impl<const WIDE: bool> F8<WIDE> {
         choose!(F8(_mm256_loadu_ps(v.as_ptr())), F8::from_array(*v))
     }
 
+    /// The `LANES` numbers of `v` from `at` on, unchecked: for a loop whose places were
+    /// checked once before it (the filter's, where four checks a step were half its
+    /// instructions).
+    ///
+    /// # Safety
+    /// `at + LANES <= v.len()`.
+    #[inline(always)]
+    pub unsafe fn load_unchecked(v: &[f32], at: usize) -> Self {
+        debug_assert!(at + LANES <= v.len());
+        // SAFETY: the caller's promise; the pointer is read unaligned.
+        let p = unsafe { v.as_ptr().add(at) };
+        choose!(
+            F8(_mm256_loadu_ps(p)),
+            F8::from_array(unsafe { p.cast::<[f32; LANES]>().read_unaligned() })
+        )
+    }
+
     /// Writes the lanes over the first `LANES` numbers of `v`. The AVX2 copy's store is
     /// volatile: a plain one of lanes picked from what `v` held, the optimiser made a
     /// masked store (`vmaskmovps`), which AMD's Zen 3 runs at one per dozen cycles, a

@@ -52,6 +52,9 @@ pub struct Shader {
     /// Whether the code calls a built-in that reads other points of the grid
     /// (`builtins::NEIGHBOURLY`).
     reads_neighbours: bool,
+    /// Whether, as a light, it leaves the same at every point of every grid
+    /// (`constant_light`).
+    constant_light: bool,
     /// Register files of finished runs, reused by the next (a grid's worth of buffers
     /// allocated once, not once per grid).
     pub(crate) pool: Mutex<Vec<RunBuffers>>,
@@ -379,9 +382,11 @@ impl Shader {
             .imports
             .iter()
             .any(|i| builtins::NEIGHBOURLY.contains(&i.name.as_str()));
+        let constant_light = constant_light(&program);
         let mut shader = Shader {
             reads_light_params,
             reads_neighbours,
+            constant_light,
             global_keys,
             param_keys,
             standard,
@@ -430,6 +435,13 @@ impl Shader {
     /// the answer it has on any grid.
     pub fn reads_neighbours(&self) -> bool {
         self.reads_neighbours
+    }
+
+    /// Whether, as a light, it leaves the same `L`, `Cl` and `Ol` at every point of every
+    /// grid of a frame (`constant_light`), so that one run answers for all of them: the
+    /// standard `ambientlight` and `distantlight` (without shadows) do.
+    pub fn constant_light(&self) -> bool {
+        self.constant_light
     }
 
     /// How a light shader emits; surface and other shaders read as `Ambient`.
@@ -534,6 +546,33 @@ impl Shader {
     pub(crate) fn layout(&self, r: Reg) -> Layout {
         self.layouts[r.0 as usize]
     }
+}
+
+/// Whether a light's program leaves the same at every point of every grid: it reads no
+/// global but its outputs and `P` (its own origin, one point, where no area shape gives it
+/// points), its light loop is `solar` or none (the `L` of `illuminate` runs to each point),
+/// and it calls only built-ins that answer from their arguments alone
+/// (`builtins::FROM_ARGUMENTS`: not `printf`, which prints at every run, nor `random`,
+/// nor the renderer's lookups and queries, whose answers depend on the point or the ray).
+fn constant_light(program: &Program) -> bool {
+    program.kind == ShaderType::Light
+        && program
+            .globals
+            .iter()
+            .all(|g| matches!(g.name.as_str(), "Cl" | "Ol" | "L" | "P"))
+        && !program.code.iter().any(|i| {
+            matches!(
+                i,
+                Inst::Light {
+                    kind: LightLoop::Illuminate | LightLoop::Illuminance,
+                    ..
+                }
+            )
+        })
+        && program
+            .imports
+            .iter()
+            .all(|i| builtins::FROM_ARGUMENTS.contains(&i.name.as_str()))
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 //! parameter values a scene gave it, as `Surface "plastic" "Kd" [0.8]` makes one.
 
 use std::borrow::Cow;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use chiaro_bytecode::{Base, Reg};
 use chiaro_math::Matrix4;
@@ -517,6 +517,22 @@ pub struct Instance {
     pub shader: Arc<Shader>,
     pub params: Vec<(String, Answer)>,
     pub spaces: Vec<(String, Matrix4)>,
+    /// What it left at one point, for a light that leaves the same at all
+    /// (`Shader::constant_light`).
+    constant: Constant,
+}
+
+/// What a light that leaves the same at every point of every grid left at one point of its
+/// first run: its later runs are copies of it (two runs of the standard lights for every
+/// grid and every batch of ray hits were a twentieth of rendering `rays_hd`). A clone
+/// starts empty, as its parameters may then change.
+#[derive(Debug, Default)]
+struct Constant(OnceLock<LightSample>);
+
+impl Clone for Constant {
+    fn clone(&self) -> Constant {
+        Constant::default()
+    }
 }
 
 impl Instance {
@@ -525,6 +541,7 @@ impl Instance {
             shader,
             params: Vec::new(),
             spaces: Vec::new(),
+            constant: Constant::default(),
         }
     }
 
@@ -581,6 +598,10 @@ impl Instance {
         report: &mut Report,
     ) -> LightSample {
         let n = query.grid.len();
+        let constant = on.is_none() && !query.params && self.shader.constant_light();
+        if let Some(one) = self.constant.0.get().filter(|_| constant) {
+            return spread(one, n);
+        }
         let origin = self.origin();
         let (mut run, _) = self.start(n);
         let _ = run.lend_global("Ps", Input::Varying(query.p));
@@ -597,6 +618,43 @@ impl Instance {
             }
         }
         run.execute(query.grid, services, report, None);
-        run.into_light_sample(query.params)
+        let sample = run.into_light_sample(query.params);
+        if constant && n > 0 {
+            let _ = self.constant.0.set(first_point(&sample, n));
+        }
+        sample
+    }
+}
+
+/// A light's sample of `n` points cut down to its first.
+fn first_point(sample: &LightSample, n: usize) -> LightSample {
+    let first = |v: &[f32]| match v.is_empty() {
+        true => Vec::new(),
+        false => vec![v[0], v[n], v[2 * n]],
+    };
+    LightSample {
+        l: first(&sample.l),
+        cl: first(&sample.cl),
+        ol: first(&sample.ol),
+        lit: sample.lit.first().map_or(Vec::new(), |lit| vec![*lit]),
+        ..sample.clone()
+    }
+}
+
+/// A light's sample of one point (`first_point`) as it is at `n`.
+fn spread(one: &LightSample, n: usize) -> LightSample {
+    let planes = |v: &[f32]| {
+        let mut out = buffers::with_room(v.len() * n);
+        for x in v {
+            out.extend(std::iter::repeat_n(*x, n));
+        }
+        out
+    };
+    LightSample {
+        l: planes(&one.l),
+        cl: planes(&one.cl),
+        ol: planes(&one.ol),
+        lit: one.lit.first().map_or(Vec::new(), |lit| vec![*lit; n]),
+        ..one.clone()
     }
 }
