@@ -16,7 +16,7 @@ use crate::plan::{stretch, Dice};
 use crate::shine::shine;
 use crate::state::{Attributes, Interpolation, Light, Sides};
 use crate::stitch::{self, Snap};
-use crate::unseen::{Hides, Placed};
+use crate::unseen::{Hides, Placed, Sighted};
 use crate::visibility::HitMode;
 
 /// What a primitive brings to the hider besides its surface: the state it shades with.
@@ -314,6 +314,10 @@ pub(crate) struct Surfaced {
     pub ci: Vec<f32>,
     pub oi: Vec<f32>,
     pub aov: Vec<f32>,
+    /// Where a camera grid's points were found to be sampled before it shaded, where
+    /// they were looked for (`unseen`): the same as after, as its shader does not move
+    /// them.
+    pub sighted: Option<Sighted>,
 }
 
 impl Surfaced {
@@ -424,6 +428,7 @@ impl Hider<'_> {
             ci,
             oi,
             aov,
+            sighted,
         } = self.surfaced::<WIDE>(
             prim,
             d,
@@ -433,7 +438,8 @@ impl Hider<'_> {
             report,
         );
         stitch::apply(&mut p, d.nu, d.nv, snaps);
-        let mut shaded = self.finish::<WIDE>(d, rows, (&p, &ng), (ci, oi), prim.attributes);
+        let mut shaded =
+            self.finish::<WIDE>(d, rows, (&p, &ng), (ci, oi), prim.attributes, sighted);
         shaded.aov = aov;
         [p, ng].into_iter().for_each(buffers::give);
         shaded.seen.iter().any(|s| *s).then_some(shaded)
@@ -642,10 +648,18 @@ impl Hider<'_> {
                     .chain([std::mem::take(&mut grid.du), std::mem::take(&mut grid.dv)])
                     .for_each(buffers::give);
                 report.merge(std::mem::take(&mut lit.report));
-                return Surfaced { p, ng, ci, oi, aov };
+                return Surfaced {
+                    p,
+                    ng,
+                    ci,
+                    oi,
+                    aov,
+                    sighted: None,
+                };
             }
             Stage::Shaded(eye, channels) => (eye, channels),
         };
+        let mut sighted = None;
         if let Eye::Camera(Some(hides)) = eye {
             if crate::rays::casts_rays(prim) && !writes(prim.surface, "P") {
                 // Where the points will be sampled: stitched to coarser neighbours.
@@ -660,7 +674,8 @@ impl Hider<'_> {
                 };
                 // The far side of a shell only on a grid of one block, a piece of it.
                 let shell = prim.shell.filter(|_| rows == d.nv);
-                grid.hidden = self.hidden_points(&placed, a, shell, hides);
+                let (hidden, seen) = self.hidden_points(&placed, a, shell, hides);
+                (grid.hidden, sighted) = (hidden, Some(seen));
                 buffers::give(stitched);
             }
         }
@@ -746,7 +761,14 @@ impl Hider<'_> {
             .chain(vars.into_iter().map(|(_, _, values)| values))
             .chain([std::mem::take(&mut grid.du), std::mem::take(&mut grid.dv)])
             .for_each(buffers::give);
-        Surfaced { p, ng, ci, oi, aov }
+        Surfaced {
+            p,
+            ng,
+            ci,
+            oi,
+            aov,
+            sighted,
+        }
     }
 
     /// The grid's `n` points (3 planes of camera space) in raster space, and whether each
@@ -808,9 +830,16 @@ impl Hider<'_> {
         (p, ng): (&[f32], &[f32]),
         (ci, oi): (Vec<f32>, Vec<f32>),
         a: &Attributes,
+        sighted: Option<Sighted>,
     ) -> ShadedGrid {
         let (nu, nv) = (d.nu, d.nv);
-        let (raster, placed) = self.rastered(p, nu * nv);
+        let (raster, known) = match sighted {
+            Some(Sighted { raster, can_show }) => (raster, Ok(can_show)),
+            None => {
+                let (raster, placed) = self.rastered(p, nu * nv);
+                (raster, Err(placed))
+            }
+        };
         let mut seen = Vec::with_capacity((nu - 1) * (nv - 1));
         const NONE: [f32; 4] = [f32::MAX, f32::MAX, f32::MIN, f32::MIN];
         let mut bound = NONE;
@@ -827,7 +856,10 @@ impl Hider<'_> {
                     (j + 1) * nu + i,
                     (j + 1) * nu + i + 1,
                 ];
-                let visible = (j + 1) % rows != 0 && self.could_show(k, &placed, (p, ng), a);
+                let visible = match &known {
+                    Ok(can_show) => can_show[j * (nu - 1) + i],
+                    Err(placed) => (j + 1) % rows != 0 && self.could_show(k, placed, (p, ng), a),
+                };
                 if visible {
                     for x in k {
                         let c = raster[x];

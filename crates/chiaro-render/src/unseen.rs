@@ -44,6 +44,15 @@ use crate::state::Attributes;
 /// (`[x0, y0, x1, y1]`) nearer than a depth will be seen.
 pub type Hides<'a> = &'a dyn Fn([f32; 4], f32) -> bool;
 
+/// Where a camera grid's points will be sampled (raster space, with camera depth) and
+/// which of its micropolygons the hider could sample at all (`Hider::could_show`, and
+/// none joining two blocks), as `hidden_points` found them: the grid after its shader,
+/// which moves no point where hidden points are looked for, needs them again.
+pub(crate) struct Sighted {
+    pub raster: Vec<Point3>,
+    pub can_show: Vec<bool>,
+}
+
 /// A camera grid as it stands before its surface shader runs: `nu × nv` points in blocks of
 /// `rows` rows, where they will be sampled in camera space (displaced, and stitched to
 /// coarser neighbours) and their oriented geometric normals (3 planes each).
@@ -56,19 +65,21 @@ pub(crate) struct Placed<'a> {
 }
 
 impl Hider<'_> {
-    /// The grid's hidden points, by point (see the module's doc); `shell` is its
-    /// primitive's (`Primitive::shell`) where the grid is a piece of its surface.
+    /// The grid's hidden points, by point (see the module's doc), and where it will be
+    /// sampled; `shell` is its primitive's (`Primitive::shell`) where the grid is a piece
+    /// of its surface.
     pub(crate) fn hidden_points(
         &self,
         g: &Placed<'_>,
         a: &Attributes,
         shell: Option<f32>,
         hides: Hides<'_>,
-    ) -> Vec<bool> {
+    ) -> (Vec<bool>, Sighted) {
         let (nu, nv) = (g.nu, g.nv);
         let n = nu * nv;
         let (raster, placed) = self.rastered(g.p, n);
         let mut seen = vec![false; nu * nv];
+        let mut can_show = Vec::with_capacity(nu.saturating_sub(1) * nv.saturating_sub(1));
         for j in 0..nv.saturating_sub(1) {
             for i in 0..nu.saturating_sub(1) {
                 let k = [
@@ -79,8 +90,9 @@ impl Hider<'_> {
                 ];
                 let corners = k.map(|x| raster[x]);
                 let at = |x: usize| Point3::new(g.p[x], g.p[n + x], g.p[2 * n + x]);
-                let shown = (j + 1) % g.rows != 0
-                    && self.could_show(k, &placed, (g.p, g.ng), a)
+                let could = (j + 1) % g.rows != 0 && self.could_show(k, &placed, (g.p, g.ng), a);
+                can_show.push(could);
+                let shown = could
                     && !shell.is_some_and(|out| self.far_side(k.map(at), out))
                     && !hides(bound(corners), nearest(corners));
                 if shown {
@@ -88,13 +100,14 @@ impl Hider<'_> {
                 }
             }
         }
-        (0..nu * nv)
+        let hidden = (0..nu * nv)
             .map(|k| {
                 let (i, j) = (k % nu, k / nu);
                 let near = |a: usize, n: usize| a.saturating_sub(1)..(a + 2).min(n);
                 !near(j, nv).any(|y| near(i, nu).any(|x| seen[y * nu + x]))
             })
-            .collect()
+            .collect();
+        (hidden, Sighted { raster, can_show })
     }
 
     /// Whether both triangles of a shell's micropolygon (corners in camera space, as
