@@ -171,6 +171,21 @@ impl<const WIDE: bool> F8<WIDE> {
         )
     }
 
+    /// `store` at `at`, unchecked, as `load_unchecked` loads.
+    ///
+    /// # Safety
+    /// `at + LANES <= v.len()`.
+    #[inline(always)]
+    pub unsafe fn store_unchecked(self, v: &mut [f32], at: usize) {
+        debug_assert!(at + LANES <= v.len());
+        // SAFETY: the caller's promise; written as `store` writes.
+        let p = unsafe { v.as_mut_ptr().add(at) };
+        choose!(
+            std::ptr::write_volatile(p.cast::<Unaligned>(), Unaligned(self.0)),
+            unsafe { p.cast::<[f32; LANES]>().write_unaligned(self.to_array()) }
+        )
+    }
+
     #[inline(always)]
     pub fn lt(self, o: Self) -> M8<WIDE> {
         choose!(

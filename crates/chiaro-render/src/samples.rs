@@ -396,8 +396,10 @@ impl Samples {
     /// on (those past the rectangle's last cell are not cells).
     #[inline]
     pub fn lanes<const WIDE: bool>(&self, cell: usize) -> (F8<WIDE>, F8<WIDE>, F8<WIDE>) {
-        // Slices of exactly `LANES`, so the loads check nothing more.
-        let at = |v: &[f32]| F8::load(&v[cell..cell + LANES]);
+        // One test for the three planes, where each load's own took three a step.
+        assert!(cell <= self.count, "cell {cell} of {}", self.count);
+        // SAFETY: the planes are `count + LANES` long (`reset`).
+        let at = |v: &[f32]| unsafe { F8::load_unchecked(v, cell) };
         (at(&self.xs), at(&self.ys), at(&self.depth))
     }
 
@@ -535,11 +537,15 @@ impl Samples {
         z: F8<WIDE>,
         colour: [F8<WIDE>; 3],
     ) {
+        // One test for the five planes, as in `lanes`.
+        assert!(cell <= self.count, "cell {cell} of {}", self.count);
         let store = |plane: &mut [f32], value: F8<WIDE>| {
-            let lanes = &mut plane[cell..cell + LANES];
-            let old = F8::load(lanes);
-            hit.pick(value, old).store(lanes);
-            old
+            // SAFETY: the planes are `count + LANES` long (`reset`).
+            unsafe {
+                let old = F8::load_unchecked(plane, cell);
+                hit.pick(value, old).store_unchecked(plane, cell);
+                old
+            }
         };
         let before = store(&mut self.depth, z);
         let covered = (hit & before.eq(F8::splat(f32::INFINITY))).bits();
