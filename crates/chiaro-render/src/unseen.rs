@@ -149,9 +149,10 @@ const EDGE_ON: f32 = 0.05;
 ///
 /// Seen from outside means wholly beyond the near clipping plane (with its displacement
 /// bound), which also keeps its near side from being clipped away, and no clipping
-/// planes. Opaque means a surface shader that leaves `Oi` one (`leaves_opaque`) and no
-/// atmosphere that writes `Oi`. Only worth the finding where its shaders cast rays: its far side's are then
-/// not cast (the module's doc).
+/// planes. Opaque means `Os` of one from its attributes and no `Os` of its own, a surface
+/// shader that leaves `Oi` one (`leaves_opaque`), and no atmosphere that writes `Oi`. Only
+/// worth the finding where its shaders cast rays: its far side's are then not cast (the
+/// module's doc).
 pub(crate) fn shell(prim: &Primitive<'_>, pieces: &[Piece], camera: &Camera) -> Option<f32> {
     let [piece] = pieces else {
         return None;
@@ -192,20 +193,21 @@ pub(crate) fn shell(prim: &Primitive<'_>, pieces: &[Piece], camera: &Camera) -> 
     (det != 0.0).then(|| out * det.signum() as f32)
 }
 
-/// Whether a surface shader leaves `Oi` one everywhere: each of its writes of `Oi` copies
-/// a constant of at least one, or `Os` where that is one (`os_opaque`) and the shader
-/// never writes it; and where it writes no `Oi`, which then stays `Os`, `os_opaque`. Any
-/// other write (a product, a call's output argument) might not.
+/// Whether a surface shader leaves `Oi` one everywhere: `Oi` starts as `Os`, which must be
+/// one (`os_opaque`; a write under a condition leaves the other points so), and each of
+/// its writes copies a constant of at least one or `Os`, which the shader never writes.
+/// Any other write (a product, a call's output argument) might not.
 fn leaves_opaque(shader: &chiaro_vm::Instance, os_opaque: bool) -> bool {
     use chiaro_bytecode::{Inst, Reg, Value};
+    if !os_opaque {
+        return false;
+    }
     let program = shader.shader.program();
     let global = |name: &str| program.globals.iter().find(|g| g.name == name);
     let Some(oi) = global("Oi").filter(|g| g.written).map(|g| g.reg) else {
-        return os_opaque;
+        return true;
     };
-    let os = global("Os")
-        .filter(|g| os_opaque && !g.written)
-        .map(|g| g.reg);
+    let os = global("Os").filter(|g| !g.written).map(|g| g.reg);
     let code = || program.init.iter().chain(&program.code);
     let one = |r: Reg| {
         let constant = program.constants.iter().find(|(c, _)| *c == r);
@@ -262,8 +264,9 @@ mod tests {
             ("", false, false),
             ("Oi = Os;", true, true),
             ("Oi = Os;", false, false),
-            ("Oi = 1;", false, true),
-            ("Oi = color(1, 1, 2);", false, true),
+            ("Oi = 1;", true, true),
+            ("if (s > 0.5) Oi = 1;", false, false),
+            ("Oi = color(1, 1, 2);", true, true),
             ("Oi = 0.5;", true, false),
             ("Oi = Os * 0.5;", true, false),
             ("Oi = Os; if (s > 0.5) Oi = 0;", true, false),
