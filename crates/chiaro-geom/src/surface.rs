@@ -280,17 +280,13 @@ impl Surface {
     /// is found from the points themselves, so a patch whose control points close it
     /// counts as well as a quadric swept through 360 degrees.
     pub fn closed(&self) -> [bool; 2] {
-        let at = |k: usize| k as f32 / (SEAM_POINTS - 1) as f32;
-        let size = self.size();
-        let same = |a: Point3, b: Point3| (a - b).length() <= SEAM_TOLERANCE * size.max(1e-30);
+        let (at, same) = (seam_at, self.same());
         [
             (0..SEAM_POINTS).all(|j| same(self.eval(0.0, at(j)).p, self.eval(1.0, at(j)).p)),
             (0..SEAM_POINTS).all(|i| same(self.eval(at(i), 0.0).p, self.eval(at(i), 1.0).p)),
         ]
     }
-}
 
-impl Surface {
     /// Whether the surface closes around a volume, as a full sphere or a full torus does,
     /// and if so the way its parametric normals (`dPdu × dPdv`) point: 1 out of the volume,
     /// -1 into it (a negative `thetamax` turns them). It closes where it is closed across
@@ -299,9 +295,7 @@ impl Surface {
     /// points through it (the divergence theorem). A closed surface with no volume (a
     /// patch folded flat onto itself) has no way out, and no inside.
     pub fn encloses(&self) -> Option<f32> {
-        let at = |k: usize| k as f32 / (SEAM_POINTS - 1) as f32;
-        let size = self.size();
-        let same = |a: Point3, b: Point3| (a - b).length() <= SEAM_TOLERANCE * size.max(1e-30);
+        let (at, same) = (seam_at, self.same());
         let point_u =
             |u: f32| (0..SEAM_POINTS).all(|j| same(self.eval(u, at(j)).p, self.eval(u, 0.0).p));
         let point_v =
@@ -326,19 +320,29 @@ impl Surface {
         }
         let volume = volume / 3.0 / f64::from(cells * cells);
         // Of the order of its size cubed when it holds anything at all.
-        (volume.abs() > 1e-3 * f64::from(size).powi(3)).then_some(volume.signum() as f32)
+        (volume.abs() > 1e-3 * f64::from(self.size()).powi(3)).then_some(volume.signum() as f32)
     }
 
     /// The largest coordinate of a lattice of its points: how large it is.
     fn size(&self) -> f32 {
-        let at = |k: usize| k as f32 / (SEAM_POINTS - 1) as f32;
         (0..SEAM_POINTS)
-            .flat_map(|j| (0..SEAM_POINTS).map(move |i| (at(i), at(j))))
+            .flat_map(|j| (0..SEAM_POINTS).map(move |i| (seam_at(i), seam_at(j))))
             .map(|(u, v)| self.eval(u, v).p)
             .fold(0.0f32, |m, p| {
                 m.max(p.x.abs()).max(p.y.abs()).max(p.z.abs())
             })
     }
+
+    /// Whether two of its points are one, within `SEAM_TOLERANCE` of its size.
+    fn same(&self) -> impl Fn(Point3, Point3) -> bool {
+        let size = self.size();
+        move |a, b| (a - b).length() <= SEAM_TOLERANCE * size.max(1e-30)
+    }
+}
+
+/// The parameter of the `k`th of `SEAM_POINTS` along an edge.
+fn seam_at(k: usize) -> f32 {
+    k as f32 / (SEAM_POINTS - 1) as f32
 }
 
 /// Cells across each parameter where `encloses` sums the flux: its sign is all it needs.

@@ -90,6 +90,20 @@ impl Matrix4 {
         }
     }
 
+    /// The determinant of the linear part (the upper 3 × 3, what turns vectors): negative
+    /// where the transformation mirrors, which reverses the turn of a triangle's corners.
+    pub fn linear_determinant(&self) -> f64 {
+        let m = &self.m;
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    }
+
+    /// Whether it moves points without the homogeneous divide (no perspective part).
+    pub fn is_affine(&self) -> bool {
+        (0..3).all(|r| self.m[r][3] == 0.0) && self.m[3][3] == 1.0
+    }
+
     /// The inverse by Gauss-Jordan elimination with partial pivoting; `None` when singular.
     pub fn inverse(&self) -> Option<Matrix4> {
         let mut a = self.m;
@@ -159,6 +173,15 @@ impl Mul for Matrix4 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_mirror_turns_the_linear_determinant_negative_and_a_perspective_is_not_affine() {
+        let m = Matrix4::rotate(30.0, 1.0, 2.0, 3.0) * Matrix4::translate(1.0, 2.0, 3.0);
+        assert!((m.linear_determinant() - 1.0).abs() < 1e-12 && m.is_affine());
+        let mirror = Matrix4::scale(2.0, -1.0, 3.0);
+        assert!((mirror.linear_determinant() + 6.0).abs() < 1e-12);
+        assert!(!Matrix4::perspective(40.0).is_affine());
+    }
 
     fn close(a: Point3, b: Point3) -> bool {
         (a - b).length() < 1e-5

@@ -167,8 +167,7 @@ pub(crate) fn shell(prim: &Primitive<'_>, pieces: &[Piece], camera: &Camera) -> 
         return None;
     }
     let m = &prim.object_to_camera;
-    let affine = (0..3).all(|r| m.m[r][3] == 0.0) && m.m[3][3] == 1.0;
-    if !affine {
+    if !m.is_affine() {
         return None;
     }
     let grow = if prim.displacement.is_some() {
@@ -185,10 +184,7 @@ pub(crate) fn shell(prim: &Primitive<'_>, pieces: &[Piece], camera: &Camera) -> 
     if nearest - grow <= f64::from(camera.near) {
         return None;
     }
-    let r = |i: usize| m.m[i];
-    let det = r(0)[0] * (r(1)[1] * r(2)[2] - r(1)[2] * r(2)[1])
-        - r(0)[1] * (r(1)[0] * r(2)[2] - r(1)[2] * r(2)[0])
-        + r(0)[2] * (r(1)[0] * r(2)[1] - r(1)[1] * r(2)[0]);
+    let det = m.linear_determinant();
     let out = piece.surface.encloses()?;
     (det != 0.0).then(|| out * det.signum() as f32)
 }
