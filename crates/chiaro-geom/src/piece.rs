@@ -279,41 +279,57 @@ impl Region<'_> {
         nv: usize,
         d: &mut Diced,
         base: usize,
-        columns: &mut Vec<Factors>,
+        columns: &mut Vec<(f32, Factors)>,
     ) -> (f32, f32) {
         let n = d.u.len();
         let count = nu * nv;
+        // The points written below are within the planes: `put` and the parameters' stores
+        // go unchecked, where checking each took a seventh of dicing.
+        assert!(
+            base + count <= n
+                && d.v.len() == n
+                && [&d.p, &d.dpdu, &d.dpdv, &d.ng]
+                    .iter()
+                    .all(|p| p.len() >= 3 * n)
+        );
         // Along a side of one point, that point is the piece's first corner.
         let (gaps_u, gaps_v) = ((nu - 1).max(1) as f32, (nv - 1).max(1) as f32);
         let u_at = |i: usize| self.at(i as f32 / gaps_u, 0.0).0;
         columns.clear();
-        columns.extend((0..nu).map(|i| self.of.surface.along_u(u_at(i))));
+        columns.extend((0..nu).map(|i| {
+            let u = u_at(i);
+            (u, self.of.surface.along_u(u))
+        }));
         for j in 0..nv {
             let v = self.at(0.0, j as f32 / gaps_v).1;
             let row = self.of.surface.along_v(v);
-            for (i, column) in columns.iter().enumerate() {
-                let u = u_at(i);
-                let k = base + j * nu + i;
+            for (i, (u, column)) in columns.iter().enumerate() {
+                let (u, k) = (*u, base + j * nu + i);
                 let e = self.of.surface.combine(column, &row);
                 let mut ng = e.dpdu.cross(e.dpdv);
                 let scale = e.dpdu.length() + e.dpdv.length();
-                if ng.length() <= 1e-6 * scale * scale {
+                // `|ng| <= 1e-6 · scale²`, squared: one root fewer a point.
+                if ng.dot(ng) <= (1e-6 * scale * scale).powi(2) {
                     // A pole, where one derivative vanishes: the normal of a point beside it.
                     let nudge = if v > 0.5 { v - 1e-4 } else { v + 1e-4 };
                     let f = self.of.surface.eval(u, nudge);
                     ng = f.dpdu.cross(f.dpdv);
                 }
                 let put = |planes: &mut Vec<f32>, x: [f32; 3]| {
-                    for c in 0..3 {
-                        planes[c * n + k] = x[c];
+                    for (c, x) in x.into_iter().enumerate() {
+                        // SAFETY: `k` is below `n` and the planes hold three of `n` (above).
+                        unsafe { *planes.get_unchecked_mut(c * n + k) = x };
                     }
                 };
                 put(&mut d.p, [e.p.x, e.p.y, e.p.z]);
                 put(&mut d.dpdu, [e.dpdu.x, e.dpdu.y, e.dpdu.z]);
                 put(&mut d.dpdv, [e.dpdv.x, e.dpdv.y, e.dpdv.z]);
                 put(&mut d.ng, [ng.x, ng.y, ng.z]);
-                d.u[k] = u;
-                d.v[k] = v;
+                // SAFETY: as for the planes.
+                unsafe {
+                    *d.u.get_unchecked_mut(k) = u;
+                    *d.v.get_unchecked_mut(k) = v;
+                }
             }
         }
         for (var, (_, _, c, planes)) in self.of.vars.iter().zip(&mut d.vars) {

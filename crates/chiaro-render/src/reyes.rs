@@ -518,9 +518,23 @@ impl Hider<'_> {
             let (a0, a1, a2, a3) = (tc[k], tc[2 + k], tc[4 + k], tc[6 + k]);
             (1.0 - v) * ((1.0 - u) * a0 + u * a1) + v * ((1.0 - u) * a2 + u * a3)
         };
+        // Worked out only for shaders that read them and displays that show them: the
+        // floor of `rays_hd` reads them, its forty-nine mirrors and their rays' hits do not.
+        let st_named = |name: &str| name == "s" || name == "t";
+        let shown = match &stage {
+            Stage::Shaded(_, channels) | Stage::Primitive(channels) => channels,
+            Stage::Displaced => &[][..],
+        };
+        let reads_st = shown.iter().any(|c| st_named(&c.name))
+            || [Some(prim.surface), prim.displacement]
+                .into_iter()
+                .flatten()
+                .any(|i| i.shader.global("s").is_some() || i.shader.global("t").is_some());
         let (mut s, mut t) = (buffers::take(n), buffers::take(n));
-        for i in 0..n {
-            (s[i], t[i]) = (st(d.u[i], d.v[i], 0), st(d.u[i], d.v[i], 1));
+        if reads_st {
+            for i in 0..n {
+                (s[i], t[i]) = (st(d.u[i], d.v[i], 0), st(d.u[i], d.v[i], 1));
+            }
         }
         let (mut cs, mut os) = (buffers::with_room(3 * n), buffers::with_room(3 * n));
         for (c, o) in a.color.iter().zip(&a.opacity) {
@@ -557,11 +571,13 @@ impl Hider<'_> {
                      report: &mut Report,
                      lit: &mut Lit<'_>| {
             let mut run = started(instance, n, report);
+            // Lent, not copied: the planes outlive the run, and one its shader does not
+            // use but its lights read (`P`, `N`, `Ng`) is then read where it lies.
             for (name, values) in globals
                 .iter()
                 .chain([("du", &du[..]), ("dv", &dv[..])].iter())
             {
-                let _ = run.set_global(name, Input::Varying(values));
+                let _ = run.lend_global(name, Input::Varying(values));
             }
             for (name, comps, values) in &vars {
                 bind(&mut run, name, *comps, values, n);

@@ -125,7 +125,9 @@ impl Hider<'_> {
             } else {
                 chiaro_math::Vector3::new(0.0, 0.0, 1.0)
             };
-            normal.dot(view) > EDGE_ON * normal.length() * view.length()
+            // `cos > EDGE_ON`, squared: no roots.
+            let d = normal.dot(view);
+            d > 0.0 && d * d > EDGE_ON * EDGE_ON * normal.dot(normal) * view.dot(view)
         })
     }
 }

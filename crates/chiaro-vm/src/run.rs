@@ -646,15 +646,20 @@ fn spread(one: &LightSample, n: usize) -> LightSample {
     let planes = |v: &[f32]| {
         let mut out = buffers::with_room(v.len() * n);
         for x in v {
-            out.extend(std::iter::repeat_n(*x, n));
+            out.resize(out.len() + n, *x);
         }
         out
     };
+    // Field by field: `..one.clone()` copied the three planes of one point only to drop them.
     LightSample {
+        emission: one.emission,
         l: planes(&one.l),
         cl: planes(&one.cl),
         ol: planes(&one.ol),
         lit: one.lit.first().map_or(Vec::new(), |lit| vec![*lit; n]),
-        ..one.clone()
+        category: one.category.clone(),
+        nondiffuse: one.nondiffuse,
+        nonspecular: one.nonspecular,
+        params: one.params.clone(),
     }
 }

@@ -416,9 +416,9 @@ impl<'a> Tracer<'a> {
             return;
         };
         let (plane, comps) = (layout.plane(n), layout.comps.min(3));
-        for &lane in &lanes {
-            for k in 0..comps {
-                out[k * plane + lane] = 0.0;
+        for values in out.chunks_exact_mut(plane).take(comps) {
+            for &lane in &lanes {
+                values[lane] = 0.0;
             }
         }
         let rays = self.prims[self.from].attributes.rays;
@@ -499,7 +499,8 @@ impl<'a> Tracer<'a> {
         let counts = &self.scene.counts;
         counts.traced.fetch_add(rays.len(), Relaxed);
         counts.hits.fetch_add(met.len(), Relaxed);
-        met.sort_by_key(|(m, i, _)| (m.prim, m.lane, *i));
+        // Each ray's place makes the keys unique: the order is the same as a stable sort's.
+        met.sort_unstable_by_key(|(m, i, _)| (m.prim, m.lane, *i));
         let (hits, cast): (Vec<Met<'_>>, Vec<(usize, f32)>) =
             met.into_iter().map(|(m, i, t)| (m, (i, t))).unzip();
         let mut next = Vec::new();
