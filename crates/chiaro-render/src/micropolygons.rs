@@ -268,7 +268,7 @@ const OUTLINED: usize = 64;
 /// The lesser of two numbers, in one instruction: unlike `f32::min` it does not look for
 /// NaN, which raster positions never are once a grid is seen.
 #[inline(always)]
-fn less(a: f32, b: f32) -> f32 {
+pub(crate) fn less(a: f32, b: f32) -> f32 {
     if a < b {
         a
     } else {
@@ -278,7 +278,7 @@ fn less(a: f32, b: f32) -> f32 {
 
 /// The greater of two numbers, as `less` is the lesser.
 #[inline(always)]
-fn more(a: f32, b: f32) -> f32 {
+pub(crate) fn more(a: f32, b: f32) -> f32 {
     if a > b {
         a
     } else {

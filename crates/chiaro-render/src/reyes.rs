@@ -12,6 +12,7 @@ use crate::aov::{width, Channel};
 use crate::area::AreaShape;
 use crate::camera::Camera;
 pub use crate::micropolygons::ShadedGrid;
+use crate::micropolygons::{less, more};
 use crate::plan::{stretch, Dice};
 use crate::shine::shine;
 use crate::state::{Attributes, Interpolation, Light, Sides};
@@ -253,11 +254,12 @@ fn filled(n: usize, x: f32) -> Vec<f32> {
 /// Transforms the three planes of `v` by `f`.
 fn map_planes(v: &[f32], n: usize, f: impl Fn([f32; 3]) -> [f32; 3]) -> Vec<f32> {
     let mut out = buffers::take(3 * n);
+    // Planes sliced once to `n`, so the loop's reads and writes need no tests of their own.
+    let (x, y, z) = (&v[..n], &v[n..2 * n], &v[2 * n..3 * n]);
+    let (ox, rest) = out.split_at_mut(n);
+    let (oy, oz) = rest.split_at_mut(n);
     for i in 0..n {
-        let r = f([v[i], v[n + i], v[2 * n + i]]);
-        for k in 0..3 {
-            out[k * n + i] = r[k];
-        }
+        [ox[i], oy[i], oz[i]] = f([x[i], y[i], z[i]]);
     }
     out
 }
@@ -877,15 +879,17 @@ impl Hider<'_> {
                     Err(placed) => (j + 1) % rows != 0 && self.could_show(k, placed, (p, ng), a),
                 };
                 if visible {
+                    // `less` and `more`, not `min` and `max`: a visible micropolygon's corners
+                    // are placed, none of them NaN.
                     for x in k {
                         let c = raster[x];
                         row = [
-                            row[0].min(c.x),
-                            row[1].min(c.y),
-                            row[2].max(c.x),
-                            row[3].max(c.y),
+                            less(row[0], c.x),
+                            less(row[1], c.y),
+                            more(row[2], c.x),
+                            more(row[3], c.y),
                         ];
-                        row_z = row_z.min(c.z);
+                        row_z = less(row_z, c.z);
                     }
                 }
                 seen.push(visible);

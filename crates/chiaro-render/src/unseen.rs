@@ -15,7 +15,7 @@
 //!
 //! A micropolygon is hidden when the hider would never sample it (behind the eye, facing
 //! away on a one-sided surface, between two blocks), when it is on a shell's far side
-//! (`Hider::far_side`), or when the bucket that asked for the grid already holds something
+//! (`far_side`), or when the bucket that asked for the grid already holds something
 //! opaque nearer than it over all of its samples there, and no other bucket's pixels reach
 //! those samples (what a bucket holds only ever comes nearer, so what is hidden there stays
 //! hidden; another bucket's samples are not known yet). A point is hidden when no
@@ -36,6 +36,7 @@ use chiaro_geom::Piece;
 use chiaro_math::Point3;
 
 use crate::camera::Camera;
+use crate::micropolygons::{less, more};
 use crate::plan::stretch;
 use crate::reyes::{writes, Hider, Primitive};
 use crate::state::Attributes;
@@ -79,6 +80,7 @@ impl Hider<'_> {
         let n = nu * nv;
         let (raster, placed) = self.rastered(g.p, n);
         let mut seen = vec![false; nu * nv];
+        let perspective = self.camera.perspective();
         let mut can_show = Vec::with_capacity(nu.saturating_sub(1) * nv.saturating_sub(1));
         for j in 0..nv.saturating_sub(1) {
             for i in 0..nu.saturating_sub(1) {
@@ -93,7 +95,7 @@ impl Hider<'_> {
                 let could = (j + 1) % g.rows != 0 && self.could_show(k, &placed, (g.p, g.ng), a);
                 can_show.push(could);
                 let shown = could
-                    && !shell.is_some_and(|out| self.far_side(k.map(at), out))
+                    && !shell.is_some_and(|out| far_side(k.map(at), out, perspective))
                     && !hides(bound(corners), nearest(corners));
                 if shown {
                     k.iter().for_each(|x| seen[*x] = true);
@@ -109,27 +111,26 @@ impl Hider<'_> {
             .collect();
         (hidden, Sighted { raster, can_show })
     }
+}
 
-    /// Whether both triangles of a shell's micropolygon (corners in camera space, as
-    /// `micropolygons` splits them) turn their outsides from the eye, by more than
-    /// `EDGE_ON`: each then lies behind a nearer part of the shell wherever it could be
-    /// seen. The shell's outside is `out` times the side the corners' order turns to
-    /// (that of `dPdu × dPdv`). A triangle with no area faces no way, and stays.
-    fn far_side(&self, c: [Point3; 4], out: f32) -> bool {
-        let perspective = self.camera.perspective();
-        TRIANGLES.iter().all(|&[a, b, d]| {
-            let normal = (c[b] - c[a]).cross(c[d] - c[a]) * out;
-            // From the eye to the corner, or straight ahead.
-            let view = if perspective {
-                c[a] - Point3::new(0.0, 0.0, 0.0)
-            } else {
-                chiaro_math::Vector3::new(0.0, 0.0, 1.0)
-            };
-            // `cos > EDGE_ON`, squared: no roots.
-            let d = normal.dot(view);
-            d > 0.0 && d * d > EDGE_ON * EDGE_ON * normal.dot(normal) * view.dot(view)
-        })
-    }
+/// Whether both triangles of a shell's micropolygon (corners in camera space, as
+/// `micropolygons` splits them) turn their outsides from the eye, by more than
+/// `EDGE_ON`: each then lies behind a nearer part of the shell wherever it could be
+/// seen. The shell's outside is `out` times the side the corners' order turns to
+/// (that of `dPdu × dPdv`). A triangle with no area faces no way, and stays.
+fn far_side(c: [Point3; 4], out: f32, perspective: bool) -> bool {
+    TRIANGLES.iter().all(|&[a, b, d]| {
+        let normal = (c[b] - c[a]).cross(c[d] - c[a]) * out;
+        // From the eye to the corner, or straight ahead.
+        let view = if perspective {
+            c[a] - Point3::new(0.0, 0.0, 0.0)
+        } else {
+            chiaro_math::Vector3::new(0.0, 0.0, 1.0)
+        };
+        // `cos > EDGE_ON`, squared: no roots.
+        let d = normal.dot(view);
+        d > 0.0 && d * d > EDGE_ON * EDGE_ON * normal.dot(normal) * view.dot(view)
+    })
 }
 
 /// A micropolygon's triangles, by corner, as `micropolygons` samples them.
@@ -223,17 +224,22 @@ fn leaves_opaque(shader: &chiaro_vm::Instance, os_opaque: bool) -> bool {
     })
 }
 
-/// The raster rectangle around four points.
+/// The raster rectangle around four points, placed ones (`Hider::rastered`): none NaN.
 fn bound(c: [Point3; 4]) -> [f32; 4] {
     c.iter()
         .fold([f32::MAX, f32::MAX, f32::MIN, f32::MIN], |r, p| {
-            [r[0].min(p.x), r[1].min(p.y), r[2].max(p.x), r[3].max(p.y)]
+            [
+                less(r[0], p.x),
+                less(r[1], p.y),
+                more(r[2], p.x),
+                more(r[3], p.y),
+            ]
         })
 }
 
 /// The nearest depth of four points.
 fn nearest(c: [Point3; 4]) -> f32 {
-    c.iter().map(|p| p.z).fold(f32::INFINITY, f32::min)
+    c.iter().map(|p| p.z).fold(f32::INFINITY, less)
 }
 
 #[cfg(test)]
