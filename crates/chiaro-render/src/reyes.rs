@@ -689,6 +689,10 @@ impl Hider<'_> {
                     rows,
                     p: &stitched,
                     ng: &ng,
+                    ring: prim.surface.shader.reads_neighbours()
+                        || a.atmosphere
+                            .as_ref()
+                            .is_some_and(|i| i.shader.reads_neighbours()),
                 };
                 // The far side of a shell only on a grid of one block, a piece of it.
                 let shell = prim.shell.filter(|_| rows == d.nv);

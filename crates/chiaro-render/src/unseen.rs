@@ -18,9 +18,13 @@
 //! (`far_side`), or when the bucket that asked for the grid already holds something
 //! opaque nearer than it over all of its samples there, and no other bucket's pixels reach
 //! those samples (what a bucket holds only ever comes nearer, so what is hidden there stays
-//! hidden; another bucket's samples are not known yet). A point is hidden when no
-//! micropolygon within one point of it is seen: a derivative taken at a point that is seen
-//! reads its neighbours, which are then shaded in full.
+//! hidden; another bucket's samples are not known yet). A point is hidden when it is a
+//! corner of no micropolygon that is seen and, where the surface or atmosphere shader reads
+//! neighbours (`Shader::reads_neighbours`: derivatives, `area`, `calculatenormal`), no
+//! point beside it is one either: a derivative taken at a point that is seen reads its
+//! neighbours, which are then shaded in full. Where neither does, the
+//! ring beside what is seen casts no rays: `rays_hd`'s mirrors then cast 709,000 rays
+//! where they cast 744,000, the same picture.
 //!
 //! Where a finer grid is stitched to a coarser one, its points on the shared edge lie on
 //! the coarser grid's edge in camera space but a rounding off it in raster space, and a
@@ -63,6 +67,9 @@ pub(crate) struct Placed<'a> {
     pub rows: usize,
     pub p: &'a [f32],
     pub ng: &'a [f32],
+    /// Whether the surface or atmosphere shader reads neighbours, so the points beside a
+    /// seen micropolygon's corners are needed too.
+    pub ring: bool,
 }
 
 impl Hider<'_> {
@@ -102,13 +109,17 @@ impl Hider<'_> {
                 }
             }
         }
-        let hidden = (0..nu * nv)
-            .map(|k| {
-                let (i, j) = (k % nu, k / nu);
-                let near = |a: usize, n: usize| a.saturating_sub(1)..(a + 2).min(n);
-                !near(j, nv).any(|y| near(i, nu).any(|x| seen[y * nu + x]))
-            })
-            .collect();
+        let hidden = if g.ring {
+            (0..nu * nv)
+                .map(|k| {
+                    let (i, j) = (k % nu, k / nu);
+                    let near = |a: usize, n: usize| a.saturating_sub(1)..(a + 2).min(n);
+                    !near(j, nv).any(|y| near(i, nu).any(|x| seen[y * nu + x]))
+                })
+                .collect()
+        } else {
+            seen.iter().map(|s| !s).collect()
+        };
         (hidden, Sighted { raster, can_show })
     }
 }

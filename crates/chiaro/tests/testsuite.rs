@@ -1145,13 +1145,14 @@ fn counted(stats: &str, frame: usize, line: &str) -> f64 {
 
 /// Rays are cast only from points something may see (`testsuite/rays/hidden`): a mirror
 /// sphere's far half is shaded, as REYES shades whole grids, but its rays are not cast.
-/// In one bucket, the part the eye sees (0.4 of the sphere) and a ring along the outline
-/// cast rays, under half the points; in buckets of 16 pixels (where a grid is shaded by
-/// the first bucket asking, knowing only its own part) hardly more, the opaque closed
-/// sphere hiding its own far side from every bucket; a hundredth transparent, it casts
-/// rays from nearly every point. The hider's knowing so changes no pixel: the picture is
-/// the same in buckets of 16 pixels, and at the sphere's centre it is the sky straight
-/// behind the camera.
+/// In one bucket, the part the eye sees (0.4 of the sphere) casts rays, under half the
+/// points; in buckets of 16 pixels (where a grid is shaded by the first bucket asking,
+/// knowing only its own part) hardly more, the opaque closed sphere hiding its own far side
+/// from every bucket; a hundredth transparent, it casts rays from nearly every point; with
+/// a shader that reads neighbours (`calculatenormal`), the ring beside what is seen casts
+/// its rays too. The hider's knowing so changes no pixel: the picture is the same in
+/// buckets of 16 pixels, and at the sphere's centre it is the sky straight behind the
+/// camera.
 #[test]
 fn rays_are_cast_only_from_points_something_may_see() {
     let (out, _, stats) = run_with("rays/hidden", "rays-hidden", &["--stats"], &[]);
@@ -1169,6 +1170,11 @@ fn rays_are_cast_only_from_points_something_may_see() {
     assert!(
         clear > 0.9 * points,
         "{clear} rays through a transparent mirror"
+    );
+    let ring = counted(&stats, 4, "rays");
+    assert!(
+        ring > rays && ring < 0.5 * points,
+        "{ring} rays where the shader reads neighbours, {rays} where it does not"
     );
     let one = read_float_tiff(&out.join("hidden.tif"));
     let many = read_float_tiff(&out.join("buckets.tif"));
