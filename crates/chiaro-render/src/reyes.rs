@@ -522,6 +522,9 @@ impl Hider<'_> {
         };
         // Worked out only for shaders that read them and displays that show them: the
         // floor of `rays_hd` reads them, its forty-nine mirrors and their rays' hits do not.
+        // A shader's globals are those its code reads (`Shader::global`): a built-in that
+        // reads `s` and `t` for it (the one-argument `texture()`) must have the compiler
+        // list them.
         let st_named = |name: &str| name == "s" || name == "t";
         let shown = match &stage {
             Stage::Shaded(_, channels) | Stage::Primitive(channels) => channels,
