@@ -310,7 +310,8 @@ fn nearest_cold(sh: [[[f32; 8]; 3]; 3], tnear: f32, tfar: f32) -> Option<(usize,
 
 /// `nearest` of eight lanes in AVX2 intrinsics, from the corners as vectors: the same
 /// operations in the same order (no fused products), so the same bits. Lanes `undecided`,
-/// which few tests meet, go to the plain test for its second test in double precision. The compiler had made the plain loops' comparisons a byte a lane.
+/// which few tests meet, go to the plain test for its second test in double precision.
+/// The compiler had made the plain loops' comparisons a byte a lane.
 ///
 /// # Safety
 /// Only for code compiled for AVX2: always inlined, it takes the caller's features (left

@@ -692,10 +692,11 @@ impl Hider<'_> {
                     rows,
                     p: &stitched,
                     ng: &ng,
-                    ring: prim.surface.shader.reads_neighbours()
-                        || a.atmosphere
-                            .as_ref()
-                            .is_some_and(|i| i.shader.reads_neighbours()),
+                    ring: [Some(prim.surface), a.atmosphere.as_ref()]
+                        .into_iter()
+                        .flatten()
+                        .chain(prim.lights.iter().map(|l| &l.instance))
+                        .any(|i| i.shader.reads_neighbours()),
                 };
                 // The far side of a shell only on a grid of one block, a piece of it.
                 let shell = prim.shell.filter(|_| rows == d.nv);

@@ -19,11 +19,11 @@
 //! opaque nearer than it over all of its samples there, and no other bucket's pixels reach
 //! those samples (what a bucket holds only ever comes nearer, so what is hidden there stays
 //! hidden; another bucket's samples are not known yet). A point is hidden when it is a
-//! corner of no micropolygon that is seen and, where the surface or atmosphere shader reads
-//! neighbours (`Shader::reads_neighbours`: derivatives, `area`, `calculatenormal`), no
-//! point beside it is one either: a derivative taken at a point that is seen reads its
-//! neighbours, which are then shaded in full. Where neither does, the ring beside what is
-//! seen casts no rays: `rays_hd`'s mirrors then cast 709,000 rays where they cast 744,000,
+//! corner of no micropolygon that is seen and, where the surface, atmosphere or a light
+//! shader reads neighbours (`Shader::reads_neighbours`: derivatives, `area`,
+//! `calculatenormal`), no point beside it is one either: a derivative taken at a point
+//! that is seen reads its neighbours, which are then shaded in full. Where none does, the
+//! ring beside what is seen casts no rays: `rays_hd`'s mirrors then cast 709,000 rays where they cast 744,000,
 //! the same picture.
 //!
 //! Where a finer grid is stitched to a coarser one, its points on the shared edge lie on
@@ -67,8 +67,8 @@ pub(crate) struct Placed<'a> {
     pub rows: usize,
     pub p: &'a [f32],
     pub ng: &'a [f32],
-    /// Whether the surface or atmosphere shader reads neighbours, so the points beside a
-    /// seen micropolygon's corners are needed too.
+    /// Whether the surface, atmosphere or a light shader reads neighbours, so the points
+    /// beside a seen micropolygon's corners are needed too.
     pub ring: bool,
 }
 

@@ -632,13 +632,11 @@ fn first_point(sample: &LightSample, n: usize) -> LightSample {
         true => Vec::new(),
         false => vec![v[0], v[n], v[2 * n]],
     };
-    LightSample {
-        l: first(&sample.l),
-        cl: first(&sample.cl),
-        ol: first(&sample.ol),
-        lit: sample.lit.first().map_or(Vec::new(), |lit| vec![*lit]),
-        ..sample.clone()
-    }
+    reshaped(
+        sample,
+        first,
+        sample.lit.first().map_or(Vec::new(), |lit| vec![*lit]),
+    )
 }
 
 /// A light's sample of one point (`first_point`) as it is at `n`.
@@ -650,16 +648,29 @@ fn spread(one: &LightSample, n: usize) -> LightSample {
         }
         out
     };
-    // Field by field: `..one.clone()` copied the three planes of one point only to drop them.
+    reshaped(
+        one,
+        planes,
+        one.lit.first().map_or(Vec::new(), |lit| vec![*lit; n]),
+    )
+}
+
+/// `sample` with its planes made anew by `planes` and the points lit `lit`. Field by
+/// field: `..sample.clone()` copied the planes only to drop them.
+fn reshaped(
+    sample: &LightSample,
+    planes: impl Fn(&[f32]) -> Vec<f32>,
+    lit: Vec<bool>,
+) -> LightSample {
     LightSample {
-        emission: one.emission,
-        l: planes(&one.l),
-        cl: planes(&one.cl),
-        ol: planes(&one.ol),
-        lit: one.lit.first().map_or(Vec::new(), |lit| vec![*lit; n]),
-        category: one.category.clone(),
-        nondiffuse: one.nondiffuse,
-        nonspecular: one.nonspecular,
-        params: one.params.clone(),
+        emission: sample.emission,
+        l: planes(&sample.l),
+        cl: planes(&sample.cl),
+        ol: planes(&sample.ol),
+        lit,
+        category: sample.category.clone(),
+        nondiffuse: sample.nondiffuse,
+        nonspecular: sample.nonspecular,
+        params: sample.params.clone(),
     }
 }
