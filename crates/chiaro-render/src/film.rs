@@ -165,6 +165,19 @@ impl Quantizer {
     /// below it and `max` otherwise, rather than a panic.
     #[inline(always)]
     pub fn apply(&self, v: f32, x: usize, y: usize, channel: usize) -> f32 {
+        self.apply_rounding(v, (x, y, channel), round)
+    }
+
+    /// `apply`, rounding by `round`: `f32::round` where SSE4.1 makes it a few vector
+    /// instructions (the AVX2 copy of a row's loop), where `round`'s conversion to an
+    /// integer stays one lane at a time. The two give the same bits.
+    #[inline(always)]
+    pub fn apply_rounding(
+        &self,
+        v: f32,
+        (x, y, channel): (usize, usize, usize),
+        round: impl Fn(f32) -> f32,
+    ) -> f32 {
         if self.off {
             return v;
         }
@@ -187,7 +200,7 @@ impl Quantizer {
 /// `x.round()` (halves away from zero) without a branch the compiler keeps: `f32::round`
 /// is a call to the C library on x86-64 without SSE4.1.
 #[inline(always)]
-fn round(x: f32) -> f32 {
+pub(crate) fn round(x: f32) -> f32 {
     // Truncated toward zero (keeping the sign of a zero), the part left is exact while
     // `|x| < 2^23`; beyond it every float is whole, and NaN fails the test and stays.
     let whole = (x as i32 as f32).copysign(x);
