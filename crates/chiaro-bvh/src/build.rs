@@ -321,24 +321,27 @@ fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets
             bins[k][b] = bins[k][b].holding(r);
         }
     }
-    let boxes = bins.map(|axis| axis.map(|b| b.bounds()));
     let parent = bounds.half_area().max(f32::MIN_POSITIVE);
     let mut best: Option<Best> = None;
+    // The sweeps take the `n` bins in use, as references: converting all sixteen of each
+    // axis to boxes first was a fifth of finding the splits of `rays_hd`'s 23,000 blocks,
+    // most of whose nodes hold a few.
     for k in (0..3).filter(|k| scale[*k] > 0.0) {
+        let (bins, counts) = (&bins[k][..n], &counts[k][..n]);
         // Boxes and counts of the right side, from the right.
-        let mut right_box = [Bounds::EMPTY; BINS];
+        let mut right_box = [PrimRef::EMPTY; BINS];
         let mut right_count = [0u32; BINS];
-        let (mut b, mut c) = (Bounds::EMPTY, 0);
+        let (mut b, mut c) = (PrimRef::EMPTY, 0);
         for i in (1..n).rev() {
-            b = b.union(boxes[k][i]);
-            c += counts[k][i];
+            b = b.holding(&bins[i]);
+            c += counts[i];
             right_box[i] = b;
             right_count[i] = c;
         }
-        let (mut b, mut c) = (Bounds::EMPTY, 0);
+        let (mut b, mut c) = (PrimRef::EMPTY, 0);
         for i in 0..top {
-            b = b.union(boxes[k][i]);
-            c += counts[k][i];
+            b = b.holding(&bins[i]);
+            c += counts[i];
             let (n_left, n_right) = (c, right_count[i + 1]);
             if n_left == 0 || n_right == 0 {
                 continue;
@@ -346,8 +349,9 @@ fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets
             // The children's area-weighted tests: what the split costs beyond the visit,
             // times the parent's area, which is divided once for the best (a division for
             // each bin boundary was some 7% of the build's time).
-            let cost = b.half_area() * packet.tests(n_left)
-                + right_box[i + 1].half_area() * packet.tests(n_right);
+            let (left, right) = (b.bounds(), right_box[i + 1].bounds());
+            let cost =
+                left.half_area() * packet.tests(n_left) + right.half_area() * packet.tests(n_right);
             if best.as_ref().is_none_or(|best| cost < best.cost) {
                 best = Some(Best {
                     axis: k,
@@ -358,8 +362,8 @@ fn best_split(refs: &[PrimRef], bounds: Bounds, centers: Bounds, packet: Packets
                         last: i,
                     },
                     cost,
-                    left: b,
-                    right: right_box[i + 1],
+                    left,
+                    right,
                 });
             }
         }

@@ -55,6 +55,8 @@ pub struct Shader {
     /// Whether, as a light, it leaves the same at every point of every grid
     /// (`constant_light`).
     constant_light: bool,
+    /// Whether, as a surface, it leaves the same at every point (`uniform_surface`).
+    uniform_surface: bool,
     /// Register files of finished runs, reused by the next (a grid's worth of buffers
     /// allocated once, not once per grid).
     pub(crate) pool: Mutex<Vec<RunBuffers>>,
@@ -383,10 +385,12 @@ impl Shader {
             .iter()
             .any(|i| builtins::NEIGHBOURLY.contains(&i.name.as_str()));
         let constant_light = constant_light(&program);
+        let uniform_surface = uniform_surface(&program);
         let mut shader = Shader {
             reads_light_params,
             reads_neighbours,
             constant_light,
+            uniform_surface,
             global_keys,
             param_keys,
             standard,
@@ -442,6 +446,14 @@ impl Shader {
     /// standard `ambientlight` and `distantlight` (without shadows) do.
     pub fn constant_light(&self) -> bool {
         self.constant_light
+    }
+
+    /// Whether, as a surface, it leaves the same `Ci` and `Oi` at every point of a
+    /// primitive whose `Cs` and `Os` are its attributes (`uniform_surface`), so that one
+    /// run answers for every ray that meets it: the standard `constant` does, a backdrop's
+    /// usual shader.
+    pub fn uniform_surface(&self) -> bool {
+        self.uniform_surface
     }
 
     /// How a light shader emits; surface and other shaders read as `Ambient`.
@@ -569,6 +581,28 @@ fn constant_light(program: &Program) -> bool {
                 }
             )
         })
+        && program
+            .imports
+            .iter()
+            .all(|i| builtins::FROM_ARGUMENTS.contains(&i.name.as_str()))
+}
+
+/// A surface shader whose `Ci` and `Oi` are the same wherever it runs on one primitive
+/// (without primitive variables): it reads no global but `Cs`, `Os` and its outputs, has
+/// no light loop, and calls only built-ins that answer from their arguments alone (as
+/// `constant_light`). What it leaves then depends on its parameters and the primitive's
+/// attributes alone.
+fn uniform_surface(program: &Program) -> bool {
+    program.kind == ShaderType::Surface
+        && program
+            .globals
+            .iter()
+            .all(|g| matches!(g.name.as_str(), "Cs" | "Os" | "Ci" | "Oi"))
+        && !program
+            .code
+            .iter()
+            .chain(&program.init)
+            .any(|i| matches!(i, Inst::Light { .. }))
         && program
             .imports
             .iter()

@@ -912,6 +912,23 @@ fn traced_rays_cross_the_volume_of_the_side_of_the_surface_they_meet() {
     }
 }
 
+/// A backdrop whose every point shades alike (`testsuite/rays/uniform`, the standard
+/// `constant`) is shaded once for all the rays that meet it: its reflection is the same
+/// bits as that of a shader reading the point it shades (and so shaded at every hit), and
+/// a colour varying across it (a primitive variable `Cs`) still shows hit by hit.
+#[test]
+fn a_backdrop_shaded_once_for_its_rays_gives_what_shading_each_hit_gives() {
+    let out = render("rays/uniform");
+    let read = |name: &str| std::fs::read(out.join(name)).unwrap();
+    assert!(read("constant.tif") == read("painted.tif"));
+    let p = read_float_tiff(&out.join("constant.tif"));
+    check(&p.px, p.w, 1e-6, |_, _| [0.15, 0.375, 0.675, 1.0]);
+    let p = read_float_tiff(&out.join("varying.tif"));
+    check(&p.px, p.w, 0.004, |x, y| {
+        [reflected(x, y)[0], 0.0, 0.0, 1.0]
+    });
+}
+
 #[test]
 fn rays_give_the_same_bits_with_one_thread_and_two() {
     same_bits_with_one_thread_and_two("rays/reflection", "reflection.tif", "rays-threads");

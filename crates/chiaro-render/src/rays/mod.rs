@@ -14,6 +14,7 @@ mod cone;
 mod gather;
 pub(crate) mod sets;
 mod trace;
+mod uniform;
 mod volumes;
 
 pub(crate) use camera::Eye;
@@ -189,6 +190,8 @@ pub(crate) struct RayScene {
     pub filtered: bool,
     /// By primitive, whether its hits are shaded a point each (`alone`).
     alone: Vec<bool>,
+    /// By primitive, where every hit shades alike (`uniform`), what they give.
+    uniform: Vec<Option<uniform::Answer>>,
     /// The groups rays may be cast into (`"subset"`).
     pub sets: TraceSets,
 }
@@ -601,11 +604,21 @@ impl RayScene {
                 objects: list,
                 filtered,
                 alone: prims.iter().map(alone).collect(),
+                uniform: prims
+                    .iter()
+                    .zip(pieces)
+                    .map(|(p, pieces)| uniform::uniform(p, pieces).then(uniform::Answer::new))
+                    .collect(),
                 sets,
             },
             report,
             printed,
         )
+    }
+
+    /// What every hit of `prim` gives, where they all give the same (`uniform`).
+    fn uniform(&self, prim: usize) -> Option<&uniform::Answer> {
+        self.uniform[prim].as_ref()
     }
 
     /// Whether rays of this mask can meet anything.

@@ -506,7 +506,7 @@ impl<'a> Tracer<'a> {
         let mut next = Vec::new();
         for batch in batches(&hits, BATCH) {
             let group = &hits[batch.clone()];
-            let mut s = self.shade(group, Some(&[]), frame);
+            let mut s = self.shade_traced(group, frame);
             self.through_volumes(group, &mut s, frame);
             let per = self.scene.points_per_hit(group[0].prim);
             let points = per * group.len();
@@ -724,6 +724,18 @@ impl<'a> Tracer<'a> {
         self.shade_at(group, channels, frame, self.depth + 1)
     }
 
+    /// What hits on `prim` of rays at `depth` give: camera rays' are shaded (PRMan's
+    /// `"camerahitmode"`, whose `"primitive"` is not heeded yet); reflections' as their
+    /// call or the surface met says.
+    pub(super) fn hit_mode(&self, prim: usize, depth: u32) -> HitMode {
+        match depth {
+            0 => HitMode::Shader,
+            _ => self
+                .hits
+                .unwrap_or(self.prims[prim].attributes.rays.specular_hits),
+        }
+    }
+
     /// `shade`, with the shaders' rays at `depth` (0 for what camera rays meet, as on the
     /// camera's grids).
     pub(super) fn shade_at(
@@ -748,14 +760,7 @@ impl<'a> Tracer<'a> {
             .enumerate()
             .flat_map(|(b, m)| std::iter::repeat_n(per * b + m.corner, per))
             .collect();
-        // Camera rays' hits are shaded (PRMan's `"camerahitmode"`, whose `"primitive"` is
-        // not heeded yet); reflections' as their call or the surface met says.
-        let mode = match depth {
-            0 => HitMode::Shader,
-            _ => self
-                .hits
-                .unwrap_or(self.prims[prim].attributes.rays.specular_hits),
-        };
+        let mode = self.hit_mode(prim, depth);
         let mut deeper = Tracer {
             from: prim,
             ..*self
