@@ -563,15 +563,10 @@ impl Shader {
 /// Whether a light's program leaves the same at every point of every grid: it reads no
 /// global but its outputs and `P` (its own origin, one point, where no area shape gives it
 /// points), its light loop is `solar` or none (the `L` of `illuminate` runs to each point),
-/// and it calls only built-ins that answer from their arguments alone
-/// (`builtins::FROM_ARGUMENTS`: not `printf`, which prints at every run, nor `random`,
-/// nor the renderer's lookups and queries, whose answers depend on the point or the ray).
+/// and it calls only built-ins that answer from their arguments alone (`of_its_own`).
 fn constant_light(program: &Program) -> bool {
     program.kind == ShaderType::Light
-        && program
-            .globals
-            .iter()
-            .all(|g| matches!(g.name.as_str(), "Cl" | "Ol" | "L" | "P"))
+        && of_its_own(program, &["Cl", "Ol", "L", "P"])
         && !program.code.iter().any(|i| {
             matches!(
                 i,
@@ -581,28 +576,32 @@ fn constant_light(program: &Program) -> bool {
                 }
             )
         })
-        && program
-            .imports
-            .iter()
-            .all(|i| builtins::FROM_ARGUMENTS.contains(&i.name.as_str()))
 }
 
 /// A surface shader whose `Ci` and `Oi` are the same wherever it runs on one primitive
 /// (without primitive variables): it reads no global but `Cs`, `Os` and its outputs, has
-/// no light loop, and calls only built-ins that answer from their arguments alone (as
-/// `constant_light`). What it leaves then depends on its parameters and the primitive's
+/// no light loop, and calls only built-ins that answer from their arguments alone
+/// (`of_its_own`). What it leaves then depends on its parameters and the primitive's
 /// attributes alone.
 fn uniform_surface(program: &Program) -> bool {
     program.kind == ShaderType::Surface
-        && program
-            .globals
-            .iter()
-            .all(|g| matches!(g.name.as_str(), "Cs" | "Os" | "Ci" | "Oi"))
+        && of_its_own(program, &["Cs", "Os", "Ci", "Oi"])
         && !program
             .code
             .iter()
             .chain(&program.init)
             .any(|i| matches!(i, Inst::Light { .. }))
+}
+
+/// Whether a program reads no global but `globals` and calls only built-ins that answer
+/// from their arguments alone (`builtins::FROM_ARGUMENTS`: not `printf`, which prints at
+/// every run, nor `random`, nor the renderer's lookups and queries, whose answers depend
+/// on the point or the ray).
+fn of_its_own(program: &Program, globals: &[&str]) -> bool {
+    program
+        .globals
+        .iter()
+        .all(|g| globals.contains(&g.name.as_str()))
         && program
             .imports
             .iter()
