@@ -72,6 +72,7 @@ const TRANSMISSION_SALT: u32 = 0x7472_6e73;
 /// A ray's hit made ready to shade: the lane that cast it (or for `gather`, its slot
 /// among the loop's rays), the primitive met, the region of one micropolygon around the
 /// hit, which of its four corners the hit is, and the ray's origin.
+#[derive(Clone, Copy)]
 pub(super) struct Met<'a> {
     pub lane: usize,
     pub prim: usize,
@@ -499,10 +500,23 @@ impl<'a> Tracer<'a> {
         let counts = &self.scene.counts;
         counts.traced.fetch_add(rays.len(), Relaxed);
         counts.hits.fetch_add(met.len(), Relaxed);
-        // Each ray's place makes the keys unique: the order is the same as a stable sort's.
-        met.sort_unstable_by_key(|(m, i, _)| (m.prim, m.lane, *i));
-        let (hits, cast): (Vec<Met<'_>>, Vec<(usize, f32)>) =
-            met.into_iter().map(|(m, i, t)| (m, (i, t))).unzip();
+        // By primitive, point and ray: each hit's place among `met` (which follows the
+        // rays' order) makes the keys unique, so the order is a stable sort's. The keys are
+        // sorted alone and the hits moved once: sorting the hits themselves, 80 bytes each,
+        // was a hundredth of `rays_hd`.
+        let mut keys: Vec<(usize, usize, usize)> = met
+            .iter()
+            .enumerate()
+            .map(|(j, (m, _, _))| (m.prim, m.lane, j))
+            .collect();
+        keys.sort_unstable();
+        let (hits, cast): (Vec<Met<'_>>, Vec<(usize, f32)>) = keys
+            .iter()
+            .map(|&(_, _, j)| {
+                let (m, i, t) = met[j];
+                (m, (i, t))
+            })
+            .unzip();
         let mut next = Vec::new();
         for batch in batches(&hits, BATCH) {
             let group = &hits[batch.clone()];
