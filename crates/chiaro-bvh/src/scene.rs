@@ -8,6 +8,7 @@ use std::mem::MaybeUninit;
 use std::sync::Arc;
 
 use chiaro_math::Matrix4;
+use rayon::prelude::*;
 
 use crate::bounds::Bounds;
 use crate::build::{build, Tree};
@@ -119,8 +120,16 @@ impl Scene {
                     }
                 }
                 Geometry::Grids { positions, grids } => {
-                    for (index, grid) in grids.into_iter().enumerate() {
-                        if let Some(more) = Block::of(&positions, grid, shapes.len() as u32) {
+                    // Cut side by side and numbered in order after: the commit lies on
+                    // the frame's way to its first bucket.
+                    let cut: Vec<Option<Vec<Block>>> = grids
+                        .par_iter()
+                        .map(|grid| Block::of(&positions, *grid, 0))
+                        .collect();
+                    for (index, (grid, more)) in grids.into_iter().zip(cut).enumerate() {
+                        if let Some(mut more) = more {
+                            let number = shapes.len() as u32;
+                            more.iter_mut().for_each(|b| b.grid = number);
                             blocks.extend(more);
                             shapes.push(Shape {
                                 geometry: g as u32,
@@ -214,16 +223,15 @@ struct Blocks {
 
 impl Blocks {
     fn new(mut list: Vec<Block>, shapes: Vec<Shape>) -> Blocks {
-        let mut boxes: Vec<Bounds> = list.iter().map(Block::bounds).collect();
+        let mut boxes: Vec<Bounds> = list.par_iter().map(Block::bounds).collect();
         boxes.truncate(MAX_PRIMITIVES);
         list.truncate(MAX_PRIMITIVES);
         let tree = build(&boxes, 1);
         // In the tree's order, so a leaf's blocks lie side by side.
-        let mut slots: Vec<Option<Block>> = list.into_iter().map(Some).collect();
         let list = tree
             .order
-            .iter()
-            .filter_map(|&i| slots[i as usize].take())
+            .par_iter()
+            .map(|&i| list[i as usize].clone())
             .collect();
         Blocks { tree, list, shapes }
     }
