@@ -23,8 +23,8 @@
 //! shader reads neighbours (`Shader::reads_neighbours`: derivatives, `area`,
 //! `calculatenormal`), no point beside it is one either: a derivative taken at a point
 //! that is seen reads its neighbours, which are then shaded in full. Where none does, the
-//! ring beside what is seen casts no rays: `rays_hd`'s mirrors then cast 709,000 rays where they cast 744,000,
-//! the same picture.
+//! ring beside what is seen casts no rays: `rays_hd`'s mirrors then cast 709,000 rays
+//! where they cast 744,000, the same picture.
 //!
 //! Where a finer grid is stitched to a coarser one, its points on the shared edge lie on
 //! the coarser grid's edge in camera space but a rounding off it in raster space, and a
