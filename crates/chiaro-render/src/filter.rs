@@ -146,12 +146,13 @@ struct PlacedWeights {
 }
 
 /// The weights of cells side by side taken two at a time, as a cell's four channels are
-/// a vector of eight with its neighbour's: each pair's first cell and the place of its
-/// eight weights in `lanes` (each weight four times); the cells left over alone. By
-/// pattern and offset as `Spread::ranges`: `(pairs, singles)` ranges of each.
+/// a vector of eight with its neighbour's: each pair's first cell and its two weights
+/// (spread over the vector's halves as they are used: eight numbers a pair made a
+/// frame's weights 64 KB, read from the second-level cache a pixel at a time); the cells
+/// left over alone. By pattern and offset as `Spread::ranges`: `(pairs, singles)` ranges
+/// of each.
 struct Paired {
-    pairs: Vec<(u32, u32)>,
-    lanes: Vec<f32>,
+    pairs: Vec<(u32, [f32; 2])>,
     singles: Vec<(u32, f32)>,
     /// With the sum of each range's weights.
     ranges: Vec<([u32; 4], f32)>,
@@ -164,7 +165,6 @@ impl Paired {
     fn new(cells: &[(u32, f32)], ranges: &[(usize, usize, f32)]) -> Paired {
         let mut paired = Paired {
             pairs: Vec::new(),
-            lanes: Vec::new(),
             singles: Vec::new(),
             ranges: Vec::with_capacity(ranges.len()),
         };
@@ -174,8 +174,7 @@ impl Paired {
             while let Some((&(k, w), after)) = rest.split_first() {
                 match after.first() {
                     Some(&(next, v)) if next == k + 1 => {
-                        paired.pairs.push((k, paired.lanes.len() as u32));
-                        paired.lanes.extend([w, w, w, w, v, v, v, v]);
+                        paired.pairs.push((k, [w, v]));
                         rest = &after[1..];
                     }
                     _ => {
@@ -262,9 +261,9 @@ impl Spread {
         let (sx, band) = (samples.sx, samples.sy * samples.row());
         let flat: &[f32] = bytemuck::cast_slice(values);
         // By construction (`Paired::new`) a pair's two cells are two of one pixel's, whose
-        // last is at most the last of `values` (checked here), its weights eight of
-        // `lanes`, and a range's pairs and singles within their lists; the ranges are one
-        // per pattern and offset. The loads below read within them all.
+        // last is at most the last of `values` (checked here), and a range's pairs and
+        // singles within their lists; the ranges are one per pattern and offset. The loads
+        // below read within them all.
         assert!(
             flat.len() >= 4 * band * samples.height && paired.ranges.len() == PATTERNS * offsets
         );
@@ -294,13 +293,10 @@ impl Spread {
                             unsafe { paired.ranges.get_unchecked(range) };
                         total += weight;
                         let base = line * band + column * sx;
-                        let pair = |&(k, at): &(u32, u32)| {
-                            let (cell, at) = (4 * (base + k as usize), at as usize);
-                            // SAFETY: within both (above).
-                            unsafe {
-                                F8::load_unchecked(&paired.lanes, at)
-                                    * F8::load_unchecked(flat, cell)
-                            }
+                        let pair = |&(k, w): &(u32, [f32; 2])| {
+                            // SAFETY: within `values` (above).
+                            F8::halves(w)
+                                * unsafe { F8::load_unchecked(flat, 4 * (base + k as usize)) }
                         };
                         // SAFETY: the range's pairs lie within the list (above).
                         let mut pairs =

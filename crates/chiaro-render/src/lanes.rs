@@ -134,6 +134,20 @@ impl<const WIDE: bool> F8<WIDE> {
         bytemuck::cast(self.0)
     }
 
+    /// `a` in the first half of the lanes, `b` in the second: a weight for each of two
+    /// cells of four channels side by side (the filter's), kept as two numbers rather
+    /// than eight, so a frame's weights fit the first-level cache.
+    #[inline(always)]
+    pub fn halves([a, b]: [f32; 2]) -> Self {
+        choose!(
+            F8(_mm256_permutevar8x32_ps(
+                _mm256_castps128_ps256(_mm_castpd_ps(_mm_load_sd([a, b].as_ptr().cast::<f64>()))),
+                _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1)
+            )),
+            F8::from_array([a, a, a, a, b, b, b, b])
+        )
+    }
+
     /// The first `LANES` numbers of `v`.
     #[inline(always)]
     pub fn load(v: &[f32]) -> Self {
@@ -248,6 +262,10 @@ mod tests {
             assert_eq!(less.to_array()[i], x - y);
             assert_eq!(times.to_array()[i], x * y);
         }
+        assert_eq!(
+            F8::<WIDE>::halves([1.5, -2.0]).to_array(),
+            [1.5, 1.5, 1.5, 1.5, -2.0, -2.0, -2.0, -2.0]
+        );
         let mut v = [9.0; LANES + 1];
         F8::<WIDE>::load(&want).store(&mut v[1..]);
         assert_eq!(v[0], 9.0);

@@ -61,6 +61,10 @@ pub struct Samples {
     /// Which of the two holds a cell's opaque surface, as a float so `cover` stores it in
     /// lanes with the rest.
     kind: Vec<f32>,
+    /// Whether any cell's `kind` is 1 (since the bucket it was set in was reset): until
+    /// then `cover` leaves the plane alone and `resolve` skips it, so a bucket of opaque
+    /// surfaces without variables, most of them, never reads or writes it.
+    added: bool,
     /// Its depth, kept apart for the depth tests and `farthest` (with `LANES` more
     /// cells, as `xs`).
     depth: Vec<f32>,
@@ -258,6 +262,7 @@ impl Samples {
             opaque: Vec::new(),
             rgb: [Vec::new(), Vec::new(), Vec::new()],
             kind: Vec::new(),
+            added: false,
             depth: Vec::new(),
             channels,
             opaque_extra: Vec::new(),
@@ -327,6 +332,9 @@ impl Samples {
         self.depth.resize(count + LANES, f32::INFINITY);
         for plane in self.rgb.iter_mut().chain([&mut self.kind]) {
             plane.resize(count + LANES, 0.0);
+        }
+        if std::mem::take(&mut self.added) {
+            self.kind.fill(0.0);
         }
         self.opaque_extra.clear();
         self.opaque_extra.resize(count * self.channels, 0.0);
@@ -553,7 +561,9 @@ impl Samples {
         for (plane, value) in self.rgb.iter_mut().zip(colour) {
             store(plane, value);
         }
-        store(&mut self.kind, F8::splat(0.0));
+        if self.added {
+            store(&mut self.kind, F8::splat(0.0));
+        }
     }
 
     /// The nearest opaque surface at a cell (where its depth is finite).
@@ -582,6 +592,7 @@ impl Samples {
         if f.opacity.iter().all(|o| *o >= 1.0) {
             self.opaque[cell] = f;
             self.kind[cell] = 1.0;
+            self.added = true;
             self.set_depth(cell, f.z);
             Some(&mut self.opaque_extra[cell * c..(cell + 1) * c])
         } else {
@@ -635,7 +646,8 @@ impl Samples {
                 [*r, *g, *b, 1.0]
             };
         }
-        for (first, kinds) in (0..count).step_by(8).zip(self.kind[..count].chunks(8)) {
+        let kinds = if self.added { &self.kind[..count] } else { &[] };
+        for (first, kinds) in (0..count).step_by(8).zip(kinds.chunks(8)) {
             if kinds.iter().fold(true, |none, k| none & (*k == 0.0)) {
                 continue;
             }
