@@ -11,6 +11,7 @@
 pub mod aov;
 mod area;
 pub mod buckets;
+mod calls;
 pub mod camera;
 mod cpu;
 pub mod display;
@@ -34,6 +35,7 @@ mod shine;
 pub mod state;
 pub mod stats;
 pub mod stitch;
+pub mod textures;
 pub mod unseen;
 pub mod visibility;
 mod world;

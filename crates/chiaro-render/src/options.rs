@@ -72,6 +72,9 @@ pub struct FrameOptions {
     pub displays: Vec<Display>,
     /// The `Imager` shader with its parameters, found when the request was read.
     pub imager: Option<Instance>,
+    /// `Option "searchpath" "texture"`: folders a texture's name is looked for in, after
+    /// the working folder and before the scene's own.
+    pub texture_path: Vec<String>,
 }
 
 impl Default for FrameOptions {
@@ -104,6 +107,7 @@ impl Default for FrameOptions {
             },
             displays: Vec::new(),
             imager: None,
+            texture_path: Vec::new(),
         }
     }
 }

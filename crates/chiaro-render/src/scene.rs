@@ -30,6 +30,8 @@ pub(crate) struct FrameServices<'a> {
     pub printed: String,
     /// Rays, where the frame traces them.
     pub tracer: Option<crate::rays::Tracer<'a>>,
+    /// The world's textures.
+    pub textures: &'a crate::textures::Texturing,
     /// The problems of shaders run for rays.
     pub report: Report,
 }
@@ -85,6 +87,7 @@ impl RendererServices for FrameServices<'_> {
                 tracer.transmission(call);
                 true
             }
+            ("texture", _) => self.textures.texture(call, &self.options.texture_path),
             _ => false,
         }
     }
@@ -163,6 +166,8 @@ pub struct Renderer {
     pub(crate) unheeded: std::collections::HashSet<String>,
     /// Runtime problems of every shader run.
     pub report: Report,
+    /// The textures of the world being read, read again for each world.
+    pub(crate) textures: crate::textures::Texturing,
 }
 
 impl Renderer {
@@ -185,12 +190,15 @@ impl Renderer {
             output_dir: output_dir.to_owned(),
             written: Vec::new(),
             report: Report::new(),
+            textures: Default::default(),
         }
     }
 
-    /// The scene's own folder is searched for shaders first.
+    /// The scene's own folder is searched for shaders first, and for textures after the
+    /// texture search path.
     pub fn scene_folder(&mut self, folder: &Path) {
         self.library.prepend(folder);
+        self.textures.add_scene_folder(folder);
     }
 
     /// Prints every frame's statistics, whatever the scene says (`chiaro render --stats`).
@@ -285,6 +293,7 @@ impl Renderer {
         // The film takes the rendered pixels over rather than being made empty first: an
         // HD frame's colours alone are 44 MB.
         let rendered = self.render_world(ctx, &options, &mut stats);
+        self.textures.forget();
         let mut film = match rendered {
             Some(pixels) => Film {
                 pixels: pixels.rgba,
@@ -305,6 +314,7 @@ impl Renderer {
                 printed: String::new(),
                 tracer: None,
                 report: Report::new(),
+                textures: &self.textures,
             };
             film.run_imager(imager, &mut services, &mut self.report);
             flush(&services.printed);
@@ -537,6 +547,16 @@ impl CallSink for Renderer {
                 if let Some(path) = call.params.string("shader") {
                     let parts: Vec<String> = path.split(':').map(str::to_owned).collect();
                     self.library.set_path(&parts);
+                }
+                if let Some(path) = call.params.string("texture") {
+                    let old = std::mem::take(&mut self.options.texture_path);
+                    self.options.texture_path = path
+                        .split(':')
+                        .flat_map(|p| match p {
+                            "&" => old.clone(),
+                            p => vec![p.to_owned()],
+                        })
+                        .collect();
                 }
             }
             _ if self.misplaced_in_object(ctx, call.request) => {}

@@ -78,6 +78,7 @@ fn unshadowed<'a>(
         function: "transmission",
         signature: "c(pp)",
         args,
+        channels: vec![0; strings.len()],
         strings,
         result: Some((TRIPLE, &mut out)),
         lanes,

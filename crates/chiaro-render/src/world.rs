@@ -186,7 +186,7 @@ impl Renderer {
                 count += run.len();
             }
         }
-        let state = &self.state;
+        let (state, textures) = (&self.state, &self.textures);
         let services = || FrameServices {
             options,
             camera: Some(&camera),
@@ -194,6 +194,7 @@ impl Renderer {
             printed: String::new(),
             tracer: None,
             report: Report::new(),
+            textures,
         };
         let unlit = Hider {
             camera: &camera,
@@ -351,6 +352,7 @@ impl Renderer {
                     hits: None,
                 }),
                 report: Report::new(),
+                textures,
             };
             // Without rays, nothing is left undone where the bucket hides the grid.
             let hides = rays.is_some().then_some(hides);

@@ -43,7 +43,7 @@ mod spline;
 pub mod synthetic;
 
 pub use data::Layout;
-pub use data::Src;
+pub use data::{Plane, Src};
 pub use grid::Grid;
 pub use lanes::Lanes;
 pub use load::Shader;

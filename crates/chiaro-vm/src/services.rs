@@ -93,12 +93,16 @@ pub struct RendererCall<'a> {
     pub args: Vec<(Layout, Src<'a>)>,
     /// The text of every string argument (by position), so name/value options can be read.
     pub strings: Vec<Option<String>>,
+    /// The channel each string argument selects (`texture("map"[1], ...)`), 0 where it
+    /// names none (by position, as `strings`).
+    pub channels: Vec<u32>,
     pub result: Option<(Layout, &'a mut [f32])>,
     pub lanes: Lanes<'a>,
     pub grid: &'a Grid,
     /// The calling shader's globals that the call reads without being passed them, as the
-    /// call finds them: `P` (`environment("raytrace", R)` traces from it) and a light's `L`
-    /// (`shadow("raytrace", Ps)` looks back along it to where the light is).
+    /// call finds them: `P` (`environment("raytrace", R)` traces from it), a light's `L`
+    /// (`shadow("raytrace", Ps)` looks back along it to where the light is), and `s` and
+    /// `t` (`texture("map")` reads the texture there).
     pub globals: Vec<(&'static str, Src<'a>)>,
     /// What the renderer has to say of the call (an optional parameter it does not heed):
     /// reported once for the call's place in the shader.

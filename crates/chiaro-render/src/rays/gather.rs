@@ -23,9 +23,10 @@ use chiaro_bvh::Ray;
 use chiaro_vm::{GatherOutput, Gathered, Layout, RendererCall};
 
 use super::cone::{frame_around, in_cone, Spread};
-use super::trace::{batches, optional, unheeded, visited, Met, Reach, BATCH};
+use super::trace::{batches, unheeded, Met, Reach, BATCH};
 use super::Tracer;
 use crate::aov::Channel;
+use crate::calls::{optional, visited};
 use crate::hammersley;
 use crate::scene::FrameServices;
 

@@ -26,11 +26,12 @@ use std::sync::atomic::Ordering::Relaxed;
 use chiaro_bvh::{Hit, Ray};
 use chiaro_geom::Region;
 use chiaro_math::buffers;
-use chiaro_vm::{Grid, Lanes, Layout, RendererCall, Report, Src};
+use chiaro_vm::{Grid, Layout, RendererCall, Report, Src};
 
 use super::cone::{frame_around, in_cone, Spread};
 use super::{RayObject, RayScene};
 use crate::aov::Channel;
+use crate::calls::{optional, visited, Param};
 use crate::hammersley;
 use crate::reyes::{Hider, Primitive, Surfaced};
 use crate::scene::FrameServices;
@@ -190,32 +191,6 @@ pub(super) fn batches(hits: &[Met<'_>], most: usize) -> Vec<std::ops::Range<usiz
         start = end;
     }
     out
-}
-
-/// An optional parameter: its name, its value, and that as a string where it is one.
-pub(super) struct Param<'a> {
-    pub name: String,
-    pub value: Src<'a>,
-    pub text: Option<String>,
-}
-
-/// The optional parameters of a call from argument `first` on (`args` and `strings` as
-/// the call has them).
-pub(super) fn optional<'a>(
-    args: &[(Layout, Src<'a>)],
-    strings: &[Option<String>],
-    first: usize,
-) -> Vec<Param<'a>> {
-    (first..args.len())
-        .step_by(2)
-        .filter_map(|i| {
-            Some(Param {
-                name: strings.get(i)?.clone()?,
-                value: args.get(i + 1)?.1,
-                text: strings.get(i + 1).cloned().flatten(),
-            })
-        })
-        .collect()
 }
 
 /// What is said of an optional parameter `Reach` does not take.
@@ -385,14 +360,6 @@ impl Spreading {
                 in_cone(c.axes, c.cos_max, Spread::Uniform, square).map(|x| x * c.length)
             }
         }
-    }
-}
-
-/// The points a call's loop visits.
-pub(super) fn visited(lanes: Lanes<'_>) -> Vec<usize> {
-    match lanes {
-        Lanes::All(n) => (0..n).collect(),
-        Lanes::Some(on) => (0..on.len()).filter(|i| on[*i]).collect(),
     }
 }
 
@@ -657,7 +624,7 @@ impl<'a> Tracer<'a> {
             base: chiaro_bytecode::Base::Point,
             ..layout
         };
-        let strings = std::iter::repeat_n(None, 2)
+        let strings: Vec<Option<String>> = std::iter::repeat_n(None, 2)
             .chain(call.strings.iter().skip(2).cloned())
             .collect();
         let mut traced = RendererCall {
@@ -667,6 +634,7 @@ impl<'a> Tracer<'a> {
                 .into_iter()
                 .chain(call.args.iter().skip(2).copied())
                 .collect(),
+            channels: vec![0; strings.len()],
             strings,
             result: call.result.take(),
             lanes: call.lanes,
@@ -722,6 +690,7 @@ impl<'a> Tracer<'a> {
                 ..*self
             }),
             report: Report::new(),
+            textures: frame.textures,
         }
     }
 

@@ -111,6 +111,12 @@ impl Lower<'_, '_> {
         if b.name == "environment" {
             let _ = self.var(&Var::Global("P".into()));
         }
+        // `texture("map")` reads the map at the shader's `s` and `t`, so it is given them.
+        if b.name == "texture" && b.args == "s." {
+            for name in ["s", "t"] {
+                let _ = self.var(&Var::Global(name.into()));
+            }
+        }
         let i = self.program.imports.len() as u32;
         self.program.imports.push(bc::Import {
             name: key.0.clone(),

@@ -94,6 +94,13 @@ pub(super) fn with_call<T>(
         .iter()
         .map(|a| (ex.layout(*a).base == Base::String).then(|| ex.text(*a)))
         .collect();
+    let channels: Vec<u32> = args
+        .iter()
+        .map(|a| match ex.layout(*a).base {
+            Base::String => ex.strings.get(ex.src(*a).at(0, 0)).channel,
+            _ => 0,
+        })
+        .collect();
     let (answered, said) = {
         // Borrowed field by field, so the services can be called while the registers are read.
         let Exec {
@@ -120,8 +127,10 @@ pub(super) fn with_call<T>(
                 .map(|(r, l)| Src::new(&regs[r.0 as usize], &l, *n))
         };
         let mut globals: Vec<(&'static str, Src<'_>)> = Vec::new();
-        if let Some(p) = global("P") {
-            globals.push(("P", p));
+        for name in ["P", "s", "t"] {
+            if let Some(g) = global(name) {
+                globals.push((name, g));
+            }
         }
         if shader.kind() == ShaderType::Light {
             // A light that never names `L` keeps it aside for the surfaces.
@@ -133,6 +142,7 @@ pub(super) fn with_call<T>(
             signature: &signature,
             args: views,
             strings,
+            channels,
             result: result.as_mut().map(|(l, b)| (*l, &mut b[..])),
             lanes,
             grid,

@@ -1,0 +1,261 @@
+//! `texture()` (RI spec §15.7.1): the texture a shader names, found through
+//! `Option "searchpath" "texture"` and the scene's own folders, read once a world
+//! (`chiaro_texture::Textures`), and looked up over the footprint each point covers in it:
+//! the grid's differences of `s` and `t` to the next point along `u` and along `v` (what a
+//! micropolygon spans), or the four corners the call gives. So a texture is as sharp as the
+//! shading rate lets it be, and its detail finer than a micropolygon filters to its mean
+//! instead of flickering.
+//!
+//! Of the optional parameters, `"blur"`, `"sblur"`, `"tblur"`, `"width"`, `"swidth"`,
+//! `"twidth"`, `"fill"` (per point), `"filter"` (`"box"`, `"gaussian"`) and `"lerp"` are
+//! heeded; `"samples"` asks nothing of this filter (its probes follow the footprint) and is
+//! said so, once, as are names it does not know. A file read directly (not made by
+//! `MakeTexture`, which is not answered yet) wraps `"periodic"`, as BMRT read plain TIFFs.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, PoisonError};
+
+use chiaro_texture::{Filter, Footprint, Lookup, Textures, Wrap};
+use chiaro_vm::{Grid, Plane, RendererCall, Src};
+
+use crate::calls::{optional, visited};
+
+/// The textures of the world being rendered, the scenes' folders to look in, and the file
+/// each name was found to mean (a grid's call looks once, not in every folder again).
+#[derive(Default)]
+pub struct Texturing {
+    files: Textures,
+    scenes: Vec<PathBuf>,
+    found: Mutex<HashMap<String, Option<PathBuf>>>,
+}
+
+impl Texturing {
+    /// Looks in `folder` too, after the search path (a scene's own folder).
+    pub fn add_scene_folder(&mut self, folder: &Path) {
+        if !self.scenes.iter().any(|s| s == folder) {
+            self.scenes.push(folder.to_owned());
+        }
+    }
+
+    /// Forgets the files read: the next world reads them again (a pass before it may have
+    /// written them).
+    pub fn forget(&mut self) {
+        self.files = Textures::new();
+        self.found = Mutex::default();
+    }
+
+    /// The file a texture's name means: the name itself where it is a path that exists,
+    /// else the first folder of `path` (the search path) or of the scenes' that holds it.
+    fn find(&self, name: &str, path: &[String]) -> Option<PathBuf> {
+        let mut found = self.found.lock().unwrap_or_else(PoisonError::into_inner);
+        found
+            .entry(name.to_owned())
+            .or_insert_with(|| self.look_for(name, path))
+            .clone()
+    }
+
+    /// `find`, looking.
+    fn look_for(&self, name: &str, path: &[String]) -> Option<PathBuf> {
+        let own = Path::new(name);
+        if own.is_absolute() || own.exists() {
+            return own.exists().then(|| own.to_owned());
+        }
+        path.iter()
+            .map(PathBuf::from)
+            .chain(self.scenes.iter().cloned())
+            .map(|folder| folder.join(name))
+            .find(|p| p.exists())
+    }
+
+    /// Answers `texture(name[channel], ...)` into the call's result (float or colour):
+    /// zero where the file cannot be found or read, said once with the reason.
+    pub(crate) fn texture(&self, call: &mut RendererCall<'_>, path: &[String]) -> bool {
+        let Some(Some(name)) = call.strings.first().cloned() else {
+            return false;
+        };
+        let n = call.grid.len();
+        let lanes = visited(call.lanes);
+        let Some((at, count)) = Coordinates::of(call) else {
+            call.said.push(
+                "texture() without `s` and `t` here reads nothing: the result is 0".to_owned(),
+            );
+            return false;
+        };
+        let first = call.channels.first().copied().unwrap_or(0) as usize;
+        let (lookup, per_point) = options(call, count, first);
+        let Some((layout, out)) = call.result.as_mut() else {
+            return true;
+        };
+        let (plane, comps) = (layout.plane(n), layout.comps.min(3));
+        for values in out.chunks_exact_mut(plane).take(comps) {
+            for &lane in &lanes {
+                values[lane] = 0.0;
+            }
+        }
+        let Some(file) = self.find(&name, path) else {
+            call.said.push(format!(
+                "texture \"{name}\" is not found (looked in {}): the result is 0",
+                places(path, &self.scenes)
+            ));
+            return true;
+        };
+        let loaded = self.files.get(&file, [Wrap::Periodic; 2]);
+        let map = match loaded.as_ref() {
+            Ok(map) => map,
+            Err(why) => {
+                call.said.push(format!(
+                    "texture \"{}\" cannot be read ({why}): the result is 0",
+                    file.display()
+                ));
+                return true;
+            }
+        };
+        let mut texel = [0.0f32; 3];
+        for &lane in &lanes {
+            let (st, footprint) = at.footprint(call.grid, lane);
+            let lookup = per_point.at(lookup, lane);
+            map.filtered(st, footprint, &lookup, &mut texel[..comps]);
+            for (k, v) in texel[..comps].iter().enumerate() {
+                out[k * plane + lane] = *v;
+            }
+        }
+        true
+    }
+}
+
+/// Where the call reads: `s` and `t` (the shader's own, or passed), whose footprint is
+/// the grid's differences of them, or four corners.
+enum Coordinates<'a> {
+    Point(Src<'a>, Src<'a>),
+    Corners([Src<'a>; 8]),
+}
+
+impl<'a> Coordinates<'a> {
+    /// The call's coordinates, and how many arguments they take after the name: those up
+    /// to its first optional parameter's name (none, two or eight).
+    fn of(call: &RendererCall<'a>) -> Option<(Coordinates<'a>, usize)> {
+        let given: Vec<Src<'a>> = call
+            .args
+            .iter()
+            .skip(1)
+            .take_while(|(l, _)| l.base != chiaro_bytecode::Base::String)
+            .map(|(_, s)| *s)
+            .collect();
+        let at = match given.len() {
+            0 => Coordinates::Point(call.global("s")?, call.global("t")?),
+            2 => Coordinates::Point(given[0], given[1]),
+            8 => Coordinates::Corners(std::array::from_fn(|i| given[i])),
+            _ => return None,
+        };
+        Some((at, given.len()))
+    }
+
+    /// Where point `i` reads, and over what.
+    fn footprint(&self, grid: &Grid, i: usize) -> ([f32; 2], Footprint) {
+        match self {
+            Coordinates::Point(s, t) => {
+                let step = |x: &Src<'_>, along_u: bool| match x.plane(0) {
+                    Plane::Varying(values) if values.len() == grid.len() => {
+                        grid.difference(values, 0, i, along_u)
+                    }
+                    _ => 0.0,
+                };
+                let axes = [
+                    [step(s, true), step(t, true)],
+                    [step(s, false), step(t, false)],
+                ];
+                ([s.at(0, i), t.at(0, i)], Footprint::axes(axes))
+            }
+            Coordinates::Corners(c) => {
+                let corner = |k: usize| [c[2 * k].at(0, i), c[2 * k + 1].at(0, i)];
+                let (footprint, centre) = Footprint::corners(std::array::from_fn(corner));
+                (centre, footprint)
+            }
+        }
+    }
+}
+
+/// The optional parameters that may differ from point to point.
+#[derive(Default)]
+struct PerPoint<'a> {
+    sblur: Option<Src<'a>>,
+    tblur: Option<Src<'a>>,
+    swidth: Option<Src<'a>>,
+    twidth: Option<Src<'a>>,
+    fill: Option<Src<'a>>,
+}
+
+impl PerPoint<'_> {
+    /// `lookup` with point `i`'s values.
+    fn at(&self, lookup: Lookup, i: usize) -> Lookup {
+        let get = |v: &Option<Src<'_>>, otherwise: f32| v.map_or(otherwise, |v| v.at(0, i));
+        Lookup {
+            blur: [
+                get(&self.sblur, lookup.blur[0]),
+                get(&self.tblur, lookup.blur[1]),
+            ],
+            width: [
+                get(&self.swidth, lookup.width[0]),
+                get(&self.twidth, lookup.width[1]),
+            ],
+            fill: get(&self.fill, lookup.fill),
+            ..lookup
+        }
+    }
+}
+
+/// The call's optional parameters from after its coordinates (`count` of them) on: the
+/// uniform ones in a `Lookup` (reading from channel `first`), the others per point.
+fn options<'a>(call: &mut RendererCall<'a>, count: usize, first: usize) -> (Lookup, PerPoint<'a>) {
+    let mut lookup = Lookup {
+        first,
+        ..Lookup::default()
+    };
+    let mut per = PerPoint::default();
+    let params = optional(&call.args, &call.strings, 1 + count);
+    for p in params {
+        let v = Some(p.value);
+        match p.name.as_str() {
+            "blur" => (per.sblur, per.tblur) = (v, v),
+            "sblur" => per.sblur = v,
+            "tblur" => per.tblur = v,
+            "width" => (per.swidth, per.twidth) = (v, v),
+            "swidth" => per.swidth = v,
+            "twidth" => per.twidth = v,
+            "fill" => per.fill = v,
+            "lerp" => lookup.lerp = p.value.at(0, 0) != 0.0,
+            "filter" => {
+                match p.text.as_deref().and_then(Filter::named) {
+                    Some(filter) => lookup.filter = filter,
+                    None => call.said.push(format!(
+                    "texture() filters with \"box\" or \"gaussian\", not {}: \"gaussian\" is used",
+                    p.text.as_deref().map_or("a number".to_owned(), |t| format!("\"{t}\""))
+                )),
+                }
+            }
+            "samples" => call.said.push(
+                "texture() needs no \"samples\": its probes follow each point's footprint"
+                    .to_owned(),
+            ),
+            other => call.said.push(format!(
+                "texture() does not know the parameter \"{other}\": it is passed over"
+            )),
+        }
+    }
+    (lookup, per)
+}
+
+/// The folders a name was looked for in, for a message.
+fn places(path: &[String], scenes: &[PathBuf]) -> String {
+    let mut all: Vec<String> = Vec::new();
+    let folders = std::iter::once(".".to_owned())
+        .chain(path.iter().cloned())
+        .chain(scenes.iter().map(|s| s.display().to_string()));
+    for folder in folders {
+        if !all.contains(&folder) {
+            all.push(folder);
+        }
+    }
+    all.join(", ")
+}

@@ -1,0 +1,246 @@
+//! Image files to floats: TIFF (8, 16 and 32-bit integers and floats, strips or tiles),
+//! PNG (8 and 16 bits, palettes expanded) and OpenEXR (half, float and integer channels),
+//! told apart by their first bytes rather than their names, as a `.tx` file is a TIFF or an
+//! EXR. Integer data is taken to [0, 1]; gamma is left to the shader, as PRMan leaves it.
+//! A texture file's own wrap modes come with it: the `wrapmodes` that PRMan's `txmake` and
+//! OpenImageIO's `maketx` write (a TIFF's Pixar tag 33303, an EXR's attribute).
+
+use std::fs::File;
+use std::io::{BufReader, Read};
+use std::path::Path;
+
+use crate::mip::Wrap;
+
+/// An image as floats, `channels` per texel, rows top to bottom, and how it wraps where
+/// its file says.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    pub width: usize,
+    pub height: usize,
+    pub channels: usize,
+    pub data: Vec<f32>,
+    pub wrap: Option<[Wrap; 2]>,
+}
+
+impl Image {
+    /// An image of the given size whose texel `(x, y)` holds `f(x, y)`.
+    pub fn from_fn(
+        width: usize,
+        height: usize,
+        channels: usize,
+        f: impl Fn(usize, usize) -> Vec<f32>,
+    ) -> Image {
+        let mut data = Vec::with_capacity(width * height * channels);
+        for y in 0..height {
+            for x in 0..width {
+                let texel = f(x, y);
+                data.extend((0..channels).map(|c| texel.get(c).copied().unwrap_or(0.0)));
+            }
+        }
+        Image {
+            width,
+            height,
+            channels,
+            data,
+            wrap: None,
+        }
+    }
+}
+
+/// The Pixar TIFF tag holding a texture's wrap modes.
+const WRAP_MODES: u16 = 33303;
+
+/// The wrap modes of a `wrapmodes` text (`"periodic,clamp"`; one name for both axes).
+fn wrap_modes(text: &str) -> Option<[Wrap; 2]> {
+    let mut names = text.trim_matches(char::from(0)).split(',').map(str::trim);
+    let s = Wrap::named(names.next()?)?;
+    let t = names.next().map_or(Some(s), Wrap::named)?;
+    Some([s, t])
+}
+
+/// The image in a file, or what is wrong with it.
+pub fn read(path: &Path) -> Result<Image, String> {
+    let mut magic = [0u8; 4];
+    File::open(path)
+        .and_then(|mut f| f.read_exact(&mut magic))
+        .map_err(|e| e.to_string())?;
+    let image = match magic {
+        [b'I', b'I', 42, 0] | [b'M', b'M', 0, 42] => tiff_image(path),
+        [0x89, b'P', b'N', b'G'] => png_image(path),
+        [0x76, 0x2f, 0x31, 0x01] => exr_image(path),
+        _ => Err(
+            "not a TIFF, PNG or OpenEXR file (JPEG and Radiance files are not read yet)".to_owned(),
+        ),
+    }?;
+    if image.width == 0 || image.height == 0 || image.channels == 0 {
+        return Err("the image is empty".to_owned());
+    }
+    Ok(image)
+}
+
+fn tiff_image(path: &Path) -> Result<Image, String> {
+    use tiff::decoder::{Decoder, DecodingResult};
+    use tiff::ColorType;
+    let file = File::open(path).map_err(|e| e.to_string())?;
+    let mut decoder = Decoder::new(BufReader::new(file)).map_err(|e| e.to_string())?;
+    let (width, height) = decoder.dimensions().map_err(|e| e.to_string())?;
+    let channels = match decoder.colortype().map_err(|e| e.to_string())? {
+        ColorType::Gray(_) => 1,
+        ColorType::GrayA(_) => 2,
+        ColorType::RGB(_) => 3,
+        ColorType::RGBA(_) => 4,
+        other => return Err(format!("TIFF colour type {other:?} is not read")),
+    };
+    let wrap = decoder
+        .get_tag_ascii_string(tiff::tags::Tag::Unknown(WRAP_MODES))
+        .ok()
+        .and_then(|text| wrap_modes(&text));
+    let data: Vec<f32> = match decoder.read_image().map_err(|e| e.to_string())? {
+        DecodingResult::U8(v) => v.iter().map(|x| f32::from(*x) / 255.0).collect(),
+        DecodingResult::U16(v) => v.iter().map(|x| f32::from(*x) / 65535.0).collect(),
+        DecodingResult::U32(v) => v
+            .iter()
+            .map(|x| (*x as f64 / u32::MAX as f64) as f32)
+            .collect(),
+        DecodingResult::F32(v) => v,
+        DecodingResult::F64(v) => v.iter().map(|x| *x as f32).collect(),
+        _ => return Err("TIFF sample format is not read (signed or 64-bit integers)".to_owned()),
+    };
+    let mut image = sized(width as usize, height as usize, channels, data)?;
+    image.wrap = wrap;
+    Ok(image)
+}
+
+fn png_image(path: &Path) -> Result<Image, String> {
+    let file = File::open(path).map_err(|e| e.to_string())?;
+    let mut decoder = png::Decoder::new(BufReader::new(file));
+    decoder.set_transformations(png::Transformations::EXPAND);
+    let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
+    let mut buffer = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buffer).map_err(|e| e.to_string())?;
+    buffer.truncate(info.buffer_size());
+    let channels = info.color_type.samples();
+    let data = match info.bit_depth {
+        png::BitDepth::Sixteen => buffer
+            .chunks_exact(2)
+            .map(|b| f32::from(u16::from_be_bytes([b[0], b[1]])) / 65535.0)
+            .collect(),
+        _ => buffer.iter().map(|x| f32::from(*x) / 255.0).collect(),
+    };
+    sized(info.width as usize, info.height as usize, channels, data)
+}
+
+/// The first layer of an OpenEXR file: red, green, blue and alpha first where it has them,
+/// the other channels after in the file's order.
+fn exr_image(path: &Path) -> Result<Image, String> {
+    let image = exr::prelude::read_first_flat_layer_from_file(path).map_err(|e| e.to_string())?;
+    let layer = &image.layer_data;
+    let (width, height) = (layer.size.width(), layer.size.height());
+    let list = &layer.channel_data.list;
+    let place = |name: &str| ["R", "G", "B", "A"].iter().position(|n| *n == name);
+    let mut order: Vec<usize> = (0..list.len()).collect();
+    order.sort_by_key(|&i| place(&list[i].name.to_string()).unwrap_or(4));
+    let planes: Vec<Vec<f32>> = order
+        .iter()
+        .map(|&i| list[i].sample_data.values_as_f32().collect())
+        .collect();
+    let channels = planes.len();
+    let mut data = vec![0.0; width * height * channels];
+    for (c, plane) in planes.iter().enumerate() {
+        for (k, v) in plane.iter().take(width * height).enumerate() {
+            data[k * channels + c] = *v;
+        }
+    }
+    let text = |v: &exr::meta::attribute::AttributeValue| match v {
+        exr::meta::attribute::AttributeValue::Text(t) => Some(t.to_string()),
+        _ => None,
+    };
+    let wrap = [&layer.attributes.other, &image.attributes.other]
+        .iter()
+        .find_map(|other| other.get(&exr::meta::attribute::Text::from("wrapmodes")))
+        .and_then(text)
+        .and_then(|t| wrap_modes(&t));
+    let mut image = sized(width, height, channels, data)?;
+    image.wrap = wrap;
+    Ok(image)
+}
+
+/// The image, where its data fills it.
+fn sized(width: usize, height: usize, channels: usize, data: Vec<f32>) -> Result<Image, String> {
+    if data.len() < width * height * channels {
+        return Err(format!(
+            "{} values where a {width} × {height} image of {channels} channels has {}",
+            data.len(),
+            width * height * channels
+        ));
+    }
+    Ok(Image {
+        width,
+        height,
+        channels,
+        data,
+        wrap: None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("chiaro-texture-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir.join(name)
+    }
+
+    #[test]
+    fn a_png_reads_back_its_bytes_as_fractions() {
+        let path = scratch("two.png");
+        let mut encoder = png::Encoder::new(File::create(&path).unwrap(), 2, 1);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().unwrap();
+        writer.write_image_data(&[0, 51, 255, 255, 102, 0]).unwrap();
+        drop(writer);
+        let image = read(&path).unwrap();
+        assert_eq!((image.width, image.height, image.channels), (2, 1, 3));
+        let want = [0.0, 0.2, 1.0, 1.0, 0.4, 0.0];
+        for (got, want) in image.data.iter().zip(want) {
+            assert!((got - want).abs() < 1e-6, "{got} {want}");
+        }
+    }
+
+    #[test]
+    fn a_float_tiff_reads_back_its_values() {
+        use tiff::encoder::{colortype, TiffEncoder};
+        let path = scratch("ramp.tif");
+        let values: Vec<f32> = (0..12).map(|i| i as f32 * 0.5 - 1.0).collect();
+        let mut encoder = TiffEncoder::new(File::create(&path).unwrap()).unwrap();
+        encoder
+            .write_image::<colortype::Gray32Float>(4, 3, &values)
+            .unwrap();
+        let image = read(&path).unwrap();
+        assert_eq!((image.width, image.height, image.channels), (4, 3, 1));
+        assert_eq!(image.data, values);
+    }
+
+    #[test]
+    fn wrap_modes_are_read_as_txmake_and_maketx_write_them() {
+        assert_eq!(wrap_modes("black,black"), Some([Wrap::Black; 2]));
+        assert_eq!(
+            wrap_modes("periodic, clamp"),
+            Some([Wrap::Periodic, Wrap::Clamp])
+        );
+        assert_eq!(wrap_modes("clamp\0"), Some([Wrap::Clamp; 2]));
+        assert_eq!(wrap_modes("mirror,black"), None);
+    }
+
+    #[test]
+    fn a_file_of_another_kind_is_refused_with_what_is_read() {
+        let path = scratch("note.txt");
+        std::fs::write(&path, "hello").unwrap();
+        let error = read(&path).unwrap_err();
+        assert!(error.contains("not a TIFF, PNG or OpenEXR"), "{error}");
+        assert!(read(&scratch("missing.tif")).is_err());
+    }
+}

@@ -1,0 +1,268 @@
+//! A texture's MIP pyramid: the image and each level half the size of the one before,
+//! down to a texel, each texel the mean of the four beneath it, and bilinear reads of a
+//! level that wrap at its edges as the texture's modes say.
+
+use crate::decode::Image;
+
+/// What a lookup outside [0, 1] reads, per axis (`MakeTexture`'s `swrap`, `twrap`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wrap {
+    /// Nothing: zero in every channel.
+    Black,
+    /// The edge texel.
+    Clamp,
+    /// The texture again: repeated.
+    Periodic,
+}
+
+impl Wrap {
+    /// The mode of a RenderMan name (`"black"`, `"clamp"`, `"periodic"`).
+    pub fn named(name: &str) -> Option<Wrap> {
+        match name {
+            "black" => Some(Wrap::Black),
+            "clamp" => Some(Wrap::Clamp),
+            "periodic" => Some(Wrap::Periodic),
+            _ => None,
+        }
+    }
+
+    /// The texel a coordinate reads on an axis of `n` texels, if any.
+    #[inline]
+    fn place(self, x: i64, n: usize) -> Option<usize> {
+        let n = n as i64;
+        match self {
+            Wrap::Black => (0..n).contains(&x).then_some(x as usize),
+            Wrap::Clamp => Some(x.clamp(0, n - 1) as usize),
+            Wrap::Periodic => Some(x.rem_euclid(n) as usize),
+        }
+    }
+}
+
+/// One level: `width × height` texels of `channels` floats, rows top to bottom.
+#[derive(Clone, Debug)]
+struct Level {
+    width: usize,
+    height: usize,
+    data: Vec<f32>,
+}
+
+/// A texture ready for filtered lookups: its levels, finest first, and its wrap modes.
+#[derive(Clone, Debug)]
+pub struct MipMap {
+    channels: usize,
+    levels: Vec<Level>,
+    wrap: [Wrap; 2],
+}
+
+impl MipMap {
+    /// The pyramid of an image. A level of odd size takes its last texel's column or row
+    /// twice, so every texel of the next is a mean of four.
+    pub fn new(image: Image, wrap: [Wrap; 2]) -> MipMap {
+        let channels = image.channels.max(1);
+        let mut levels = vec![Level {
+            width: image.width.max(1),
+            height: image.height.max(1),
+            data: image.data,
+        }];
+        while let Some(last) = levels.last().filter(|l| l.width > 1 || l.height > 1) {
+            levels.push(halved(last, channels));
+        }
+        MipMap {
+            channels,
+            levels,
+            wrap,
+        }
+    }
+
+    pub fn channels(&self) -> usize {
+        self.channels
+    }
+
+    /// The finest level's size.
+    pub fn resolution(&self) -> (usize, usize) {
+        (self.levels[0].width, self.levels[0].height)
+    }
+
+    pub fn wrap(&self) -> [Wrap; 2] {
+        self.wrap
+    }
+
+    /// How many levels the pyramid has.
+    pub fn levels(&self) -> usize {
+        self.levels.len()
+    }
+
+    /// Adds `weight` times the bilinear read at `(s, t)` of level `level` (clamped to the
+    /// pyramid) to `out`, channels `first..first + out.len()` (those past the texture's
+    /// last are left alone). Texel `i` of a level of `n` is centred at `(i + 0.5) / n`.
+    pub fn bilinear(
+        &self,
+        level: usize,
+        [s, t]: [f32; 2],
+        weight: f32,
+        first: usize,
+        out: &mut [f32],
+    ) {
+        let l = &self.levels[level.min(self.levels.len() - 1)];
+        let (x, y) = (s * l.width as f32 - 0.5, t * l.height as f32 - 0.5);
+        if !(x.is_finite() && y.is_finite()) {
+            return;
+        }
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let (x0, y0) = (x0 as i64, y0 as i64);
+        let columns = [
+            (self.wrap[0].place(x0, l.width), 1.0 - fx),
+            (self.wrap[0].place(x0 + 1, l.width), fx),
+        ];
+        let rows = [
+            (self.wrap[1].place(y0, l.height), 1.0 - fy),
+            (self.wrap[1].place(y0 + 1, l.height), fy),
+        ];
+        let count = out.len().min(self.channels.saturating_sub(first));
+        for (row, wy) in rows {
+            let Some(row) = row else { continue };
+            for (column, wx) in columns {
+                let Some(column) = column else { continue };
+                let w = weight * wx * wy;
+                if w == 0.0 {
+                    continue;
+                }
+                let at = (row * l.width + column) * self.channels + first;
+                for (o, v) in out[..count].iter_mut().zip(&l.data[at..at + count]) {
+                    *o += w * v;
+                }
+            }
+        }
+    }
+
+    /// `bilinear` between the two levels about `lod` (the level's texel as wide as
+    /// `2^lod` of the finest), weighed by how near each is; with `lerp` false, the nearest
+    /// level alone.
+    pub fn trilinear(
+        &self,
+        lod: f32,
+        st: [f32; 2],
+        weight: f32,
+        first: usize,
+        out: &mut [f32],
+        lerp: bool,
+    ) {
+        let top = (self.levels.len() - 1) as f32;
+        let lod = lod.clamp(0.0, top);
+        if !lerp {
+            self.bilinear(lod.round() as usize, st, weight, first, out);
+            return;
+        }
+        let below = lod.floor();
+        let f = lod - below;
+        self.bilinear(below as usize, st, weight * (1.0 - f), first, out);
+        if f > 0.0 {
+            self.bilinear(below as usize + 1, st, weight * f, first, out);
+        }
+    }
+}
+
+/// The next level of `l`: half its size (rounded up), each texel the mean of four.
+fn halved(l: &Level, channels: usize) -> Level {
+    let (width, height) = (l.width.div_ceil(2), l.height.div_ceil(2));
+    let mut data = vec![0.0; width * height * channels];
+    for y in 0..height {
+        let rows = [2 * y, (2 * y + 1).min(l.height - 1)];
+        for x in 0..width {
+            let columns = [2 * x, (2 * x + 1).min(l.width - 1)];
+            let out = &mut data[(y * width + x) * channels..][..channels];
+            for r in rows {
+                for c in columns {
+                    let at = (r * l.width + c) * channels;
+                    for (o, v) in out.iter_mut().zip(&l.data[at..at + channels]) {
+                        *o += 0.25 * v;
+                    }
+                }
+            }
+        }
+    }
+    Level {
+        width,
+        height,
+        data,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ramp(n: usize) -> MipMap {
+        // Texel centres at (i + 0.5) / n: the value there is s itself, and 1 - t.
+        let image = Image::from_fn(n, n, 2, |x, y| {
+            vec![
+                (x as f32 + 0.5) / n as f32,
+                1.0 - (y as f32 + 0.5) / n as f32,
+            ]
+        });
+        MipMap::new(image, [Wrap::Clamp; 2])
+    }
+
+    #[test]
+    fn a_pyramid_halves_down_to_one_texel() {
+        let m = MipMap::new(Image::from_fn(5, 3, 1, |_, _| vec![1.0]), [Wrap::Black; 2]);
+        let sizes: Vec<(usize, usize)> = m.levels.iter().map(|l| (l.width, l.height)).collect();
+        assert_eq!(sizes, [(5, 3), (3, 2), (2, 1), (1, 1)]);
+        for l in &m.levels {
+            assert!(l.data.iter().all(|v| (v - 1.0).abs() < 1e-6));
+        }
+    }
+
+    #[test]
+    fn a_gradient_reads_back_its_formula_at_every_level() {
+        let m = ramp(64);
+        for level in 0..m.levels() {
+            for &(s, t) in &[(0.3, 0.7), (0.5, 0.5), (0.41, 0.13)] {
+                let mut out = [0.0; 2];
+                m.bilinear(level, [s, t], 1.0, 0, &mut out);
+                // The last levels' texel centres stand off the edges' clamp: inside them
+                // the ramp is exact.
+                let n = m.levels[level].width as f32;
+                if s > 0.5 / n && s < 1.0 - 0.5 / n && t > 0.5 / n && t < 1.0 - 0.5 / n {
+                    assert!((out[0] - s).abs() < 1e-5, "level {level}: {out:?} at {s}");
+                    assert!(
+                        (out[1] - (1.0 - t)).abs() < 1e-5,
+                        "level {level}: {out:?} at {t}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn each_wrap_mode_reads_outside_the_texture_as_it_says() {
+        let image = Image::from_fn(4, 4, 1, |x, _| vec![x as f32]);
+        let at = |wrap: Wrap, s: f32| {
+            let m = MipMap::new(image.clone(), [wrap; 2]);
+            let mut out = [0.0];
+            m.bilinear(0, [s, 0.375], 1.0, 0, &mut out);
+            out[0]
+        };
+        // s = 1.125 is the centre of the texel after the last.
+        assert_eq!(at(Wrap::Black, 1.125), 0.0);
+        assert_eq!(at(Wrap::Clamp, 1.125), 3.0);
+        assert_eq!(at(Wrap::Periodic, 1.125), 0.0);
+        assert_eq!(at(Wrap::Periodic, -0.125), 3.0);
+        // Half way past the last texel's centre: half of it, or half-way to the first.
+        assert_eq!(at(Wrap::Black, 1.0), 1.5);
+        assert_eq!(at(Wrap::Periodic, 1.0), 1.5);
+        assert_eq!(at(Wrap::Clamp, 1.0), 3.0);
+    }
+
+    #[test]
+    fn channels_are_read_from_the_first_asked_and_no_further_than_there_are() {
+        let m = MipMap::new(
+            Image::from_fn(2, 2, 3, |_, _| vec![0.25, 0.5, 0.75]),
+            [Wrap::Clamp; 2],
+        );
+        let mut out = [0.0; 3];
+        m.bilinear(0, [0.5, 0.5], 1.0, 1, &mut out);
+        assert_eq!(out, [0.5, 0.75, 0.0]);
+    }
+}

@@ -1,0 +1,129 @@
+//! Scenes of textures (`testsuite/textures/`), rendered by the `chiaro` binary as a user
+//! would and checked against what their textures hold: a checker whose squares are wider
+//! than a pixel comes out in sharp squares, one whose period is below a pixel comes out as
+//! its mean, whatever the sampling, because the lookup filters over each point's footprint.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::read_float_tiff;
+
+/// Renders a scene of `testsuite/textures/` with its shaders into a fresh folder of the
+/// given name (tests running at once each take their own); returns the folder and what
+/// the renderer reported.
+fn render(name: &str, folder: &str) -> (PathBuf, String) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../testsuite/textures")
+        .join(name);
+    let out = fresh(folder);
+    let stderr = render_file(&dir, &dir.join("scene.rib"), &out);
+    (out, stderr)
+}
+
+/// An empty folder of the given name for a test's pictures.
+fn fresh(folder: &str) -> PathBuf {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("textures")
+        .join(folder);
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
+    out
+}
+
+/// Renders `rib` with the shaders of the scene folder `dir` into `out`; returns what the
+/// renderer reported.
+fn render_file(dir: &Path, rib: &Path, out: &Path) -> String {
+    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
+        .arg("render")
+        .arg("--shaders")
+        .arg(format!("{}:&", dir.join("shaders").display()))
+        .arg("-o")
+        .arg(out)
+        .arg(rib)
+        .output()
+        .expect("chiaro runs");
+    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{}: {stderr}", rib.display());
+    stderr
+}
+
+/// The checker's value at `(s, t)` of the texture: 256 texels, squares of 16, white
+/// where the squares' column and row add to an odd number.
+fn checker(s: f32, t: f32) -> f32 {
+    let square = |x: f32| (x * 16.0).floor() as i64;
+    ((square(s) + square(t)).rem_euclid(2)) as f32
+}
+
+#[test]
+fn a_checker_is_sharp_above_a_pixel_and_its_mean_below() {
+    let (out, stderr) = render("checker", "checker");
+    // coarse.tif: a quarter of the texture over 64 × 64 pixels (`freq` 0.25): squares
+    // sixteen pixels wide. Pixels two or more from a square's edge hold the square's value.
+    let p = read_float_tiff(&out.join("coarse.tif"));
+    assert_eq!((p.w, p.h), (64, 64));
+    let mut inside = 0;
+    for y in 0..64 {
+        for x in 0..64 {
+            let near_edge = |i: usize| {
+                let r = i % 16;
+                !(2..14).contains(&r)
+            };
+            if near_edge(x) || near_edge(y) {
+                continue;
+            }
+            let (s, t) = ((x as f32 + 0.5) / 64.0, 1.0 - (y as f32 + 0.5) / 64.0);
+            let want = checker(0.25 * s, 0.25 * t);
+            let got = p.px[y * 64 + x];
+            assert!(
+                (got[0] - want).abs() < 1e-4,
+                "({x}, {y}): {got:?}, not {want}"
+            );
+            inside += 1;
+        }
+    }
+    assert!(inside > 64 * 64 / 2, "{inside}");
+    // fine.tif: sixteen times as many squares, two periods a pixel, one sample a pixel.
+    let p = read_float_tiff(&out.join("fine.tif"));
+    let values: Vec<f32> = p.px.iter().map(|c| c[0]).collect();
+    let mean = values.iter().sum::<f32>() / values.len() as f32;
+    assert!((mean - 0.5).abs() < 0.005, "mean {mean}");
+    for (i, v) in values.iter().enumerate() {
+        assert!((v - 0.5).abs() < 0.03, "pixel {i}: {v}");
+    }
+    // missing.tif: nothing read, zero, and said once with the name.
+    let p = read_float_tiff(&out.join("missing.tif"));
+    assert!(p.px.iter().all(|c| c[0] == 0.0));
+    assert_eq!(stderr.matches("nowhere.tif").count(), 1, "{stderr}");
+    assert!(stderr.contains("is not found"), "{stderr}");
+}
+
+/// A `.tx` file that OpenImageIO's `maketx` makes of the checker (tiled, compressed, with
+/// its MIP levels and wrap modes) renders the same bits as the checker's PNG. Skipped,
+/// saying so, where `maketx` is not installed (`pip install openimageio`).
+#[test]
+fn a_texture_made_by_maketx_reads_as_the_image_it_was_made_of() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testsuite/textures/checker");
+    let out = fresh("maketx");
+    let tx = out.join("checker.tx");
+    let made = Command::new("maketx")
+        .arg(dir.join("checker.png"))
+        .args(["--wrap", "periodic", "-o"])
+        .arg(&tx)
+        .output();
+    if !made.as_ref().is_ok_and(|o| o.status.success()) {
+        eprintln!("skipped: maketx is not installed here (pip install openimageio)");
+        return;
+    }
+    let (png, _) = render("checker", "checker-png");
+    let rib = std::fs::read_to_string(dir.join("scene.rib"))
+        .unwrap()
+        .replace("checker.png", &tx.display().to_string());
+    std::fs::write(out.join("scene.rib"), rib).unwrap();
+    render_file(&dir, &out.join("scene.rib"), &out);
+    for picture in ["coarse.tif", "fine.tif"] {
+        let read = |folder: &Path| std::fs::read(folder.join(picture)).unwrap();
+        assert!(read(&png) == read(&out), "{picture}");
+    }
+}
