@@ -190,7 +190,7 @@ impl Renderer {
             output_dir: output_dir.to_owned(),
             written: Vec::new(),
             report: Report::new(),
-            textures: Default::default(),
+            textures: crate::textures::Texturing::new(output_dir),
         }
     }
 
@@ -414,7 +414,6 @@ const NOT_RENDERED: &[Request] = &[
     Request::RelativeDetail,
     Request::ColorSamples,
     Request::Deformation,
-    Request::MakeTexture,
     Request::MakeBump,
     Request::MakeLatLongEnvironment,
     Request::MakeCubeFaceEnvironment,
@@ -539,6 +538,11 @@ impl CallSink for Renderer {
                 self.options.camera.clipping_planes.push((at, n));
             }
             Request::Hider => self.hider(ctx, text(&a[0]), call.params),
+            Request::MakeTexture => {
+                let args = [0, 1, 2, 3, 4].map(|i| text(&a[i]));
+                self.textures
+                    .make(ctx, args, call.params, &self.options.texture_path);
+            }
             r if NOT_RENDERED.contains(&r) && self.unrendered.insert(r) => ctx.warning(
                 "REN0101",
                 format!("`{}` is not rendered yet: it is ignored", r.name()),

@@ -10,27 +10,42 @@
 //! `"twidth"`, `"fill"` (per point), `"filter"` (`"box"`, `"gaussian"`) and `"lerp"` are
 //! heeded; `"samples"` asks nothing of this filter (its probes follow the footprint) and is
 //! said so, once, as are names it does not know. A file read directly (not made by
-//! `MakeTexture`, which is not answered yet) wraps `"periodic"`, as BMRT read plain TIFFs.
+//! `MakeTexture` or a texture tool) wraps `"periodic"`, as BMRT read plain TIFFs.
+//!
+//! `MakeTexture` writes its texture into the output folder, as displays are written, where
+//! lookups then find it (after the working folder, before the search path).
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, PoisonError};
 
+use chiaro_ri::{Ctx, ParamList};
 use chiaro_texture::{Filter, Footprint, Lookup, Textures, Wrap};
 use chiaro_vm::{Grid, Plane, RendererCall, Src};
 
 use crate::calls::{optional, visited};
 
-/// The textures of the world being rendered, the scenes' folders to look in, and the file
-/// each name was found to mean (a grid's call looks once, not in every folder again).
-#[derive(Default)]
+/// The textures of the world being rendered, the folder textures are made in, the scenes'
+/// folders to look in, and the file each name was found to mean (a grid's call looks once,
+/// not in every folder again).
 pub struct Texturing {
     files: Textures,
+    made: PathBuf,
     scenes: Vec<PathBuf>,
     found: Mutex<HashMap<String, Option<PathBuf>>>,
 }
 
 impl Texturing {
+    /// Textures made in (and read from) the output folder `made`.
+    pub fn new(made: &Path) -> Texturing {
+        Texturing {
+            files: Textures::new(),
+            made: made.to_owned(),
+            scenes: Vec::new(),
+            found: Mutex::default(),
+        }
+    }
+
     /// Looks in `folder` too, after the search path (a scene's own folder).
     pub fn add_scene_folder(&mut self, folder: &Path) {
         if !self.scenes.iter().any(|s| s == folder) {
@@ -61,8 +76,8 @@ impl Texturing {
         if own.is_absolute() || own.exists() {
             return own.exists().then(|| own.to_owned());
         }
-        path.iter()
-            .map(PathBuf::from)
+        std::iter::once(self.made.clone())
+            .chain(path.iter().map(PathBuf::from))
             .chain(self.scenes.iter().cloned())
             .map(|folder| folder.join(name))
             .find(|p| p.exists())
@@ -96,7 +111,7 @@ impl Texturing {
         let Some(file) = self.find(&name, path) else {
             call.said.push(format!(
                 "texture \"{name}\" is not found (looked in {}): the result is 0",
-                places(path, &self.scenes)
+                self.places(path)
             ));
             return true;
         };
@@ -246,16 +261,83 @@ fn options<'a>(call: &mut RendererCall<'a>, count: usize, first: usize) -> (Look
     (lookup, per)
 }
 
-/// The folders a name was looked for in, for a message.
-fn places(path: &[String], scenes: &[PathBuf]) -> String {
-    let mut all: Vec<String> = Vec::new();
-    let folders = std::iter::once(".".to_owned())
-        .chain(path.iter().cloned())
-        .chain(scenes.iter().map(|s| s.display().to_string()));
-    for folder in folders {
-        if !all.contains(&folder) {
-            all.push(folder);
+impl Texturing {
+    /// The folders a name is looked for in, for a message.
+    fn places(&self, path: &[String]) -> String {
+        let mut all: Vec<String> = Vec::new();
+        let folders = [".".to_owned(), self.made.display().to_string()]
+            .into_iter()
+            .chain(path.iter().cloned())
+            .chain(self.scenes.iter().map(|s| s.display().to_string()));
+        for folder in folders {
+            if !all.contains(&folder) {
+                all.push(folder);
+            }
+        }
+        all.join(", ")
+    }
+
+    /// `MakeTexture picture texture swrap twrap filter swidth twidth`: the picture (found
+    /// as a texture is) written as a texture of the given wrap modes into the output folder.
+    /// The MIP levels are made when the texture is read, of 2 × 2 means whatever the filter:
+    /// a filter other than a box is said to be passed over.
+    pub(crate) fn make(
+        &mut self,
+        ctx: &mut Ctx<'_>,
+        args: [&str; 5],
+        params: &ParamList,
+        path: &[String],
+    ) {
+        let [picture, texture, swrap, twrap, filter] = args;
+        let wrap = [swrap, twrap].map(|name| {
+            Wrap::named(name).unwrap_or_else(|| {
+                ctx.warning(
+                    "REN0071",
+                    format!("`MakeTexture` knows the wrap modes \"black\", \"clamp\" and \"periodic\", not \"{name}\": \"black\" is used"),
+                );
+                Wrap::Black
+            })
+        });
+        if filter != "box" {
+            ctx.warning(
+                "REN0072",
+                format!("`MakeTexture` makes its MIP levels of 2 × 2 means: the filter \"{filter}\" is passed over"),
+            );
+        }
+        for p in params.iter() {
+            ctx.warning(
+                "REN0072",
+                format!(
+                    "`MakeTexture` does not heed \"{}\": it is passed over",
+                    p.name
+                ),
+            );
+        }
+        let Some(from) = self.look_for(picture, path) else {
+            ctx.error(
+                "REN0070",
+                format!(
+                    "`MakeTexture` finds no picture \"{picture}\" (looked in {})",
+                    self.places(path)
+                ),
+            );
+            return;
+        };
+        let to = self.made.join(texture);
+        let made = chiaro_texture::read(&from)
+            .and_then(|image| chiaro_texture::make_texture(&image, wrap, &to));
+        match made {
+            Ok(()) => {
+                self.found = Mutex::default();
+            }
+            Err(why) => ctx.error(
+                "REN0070",
+                format!(
+                    "`MakeTexture` makes no texture \"{}\" of \"{}\": {why}",
+                    to.display(),
+                    from.display()
+                ),
+            ),
         }
     }
-    all.join(", ")
 }

@@ -11,15 +11,27 @@ use std::path::Path;
 
 use crate::mip::Wrap;
 
-/// An image as floats, `channels` per texel, rows top to bottom, and how it wraps where
-/// its file says.
+/// An image as floats, `channels` per texel, rows top to bottom; the depth its file held
+/// them at, and how it wraps where its file says.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Image {
     pub width: usize,
     pub height: usize,
     pub channels: usize,
     pub data: Vec<f32>,
+    pub depth: Depth,
     pub wrap: Option<[Wrap; 2]>,
+}
+
+/// How a file held its samples: a texture made of it keeps them so.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Depth {
+    /// 8-bit integers.
+    Byte,
+    /// 16-bit integers.
+    Word,
+    /// Floats (and integers of 32 bits).
+    Float,
 }
 
 impl Image {
@@ -42,13 +54,11 @@ impl Image {
             height,
             channels,
             data,
+            depth: Depth::Float,
             wrap: None,
         }
     }
 }
-
-/// The Pixar TIFF tag holding a texture's wrap modes.
-const WRAP_MODES: u16 = 33303;
 
 /// The wrap modes of a `wrapmodes` text (`"periodic,clamp"`; one name for both axes).
 fn wrap_modes(text: &str) -> Option<[Wrap; 2]> {
@@ -92,22 +102,30 @@ fn tiff_image(path: &Path) -> Result<Image, String> {
         other => return Err(format!("TIFF colour type {other:?} is not read")),
     };
     let wrap = decoder
-        .get_tag_ascii_string(tiff::tags::Tag::Unknown(WRAP_MODES))
+        .get_tag_ascii_string(tiff::tags::Tag::Unknown(crate::make::WRAP_MODES))
         .ok()
         .and_then(|text| wrap_modes(&text));
-    let data: Vec<f32> = match decoder.read_image().map_err(|e| e.to_string())? {
-        DecodingResult::U8(v) => v.iter().map(|x| f32::from(*x) / 255.0).collect(),
-        DecodingResult::U16(v) => v.iter().map(|x| f32::from(*x) / 65535.0).collect(),
-        DecodingResult::U32(v) => v
-            .iter()
-            .map(|x| (*x as f64 / u32::MAX as f64) as f32)
-            .collect(),
-        DecodingResult::F32(v) => v,
-        DecodingResult::F64(v) => v.iter().map(|x| *x as f32).collect(),
+    let (data, depth): (Vec<f32>, Depth) = match decoder.read_image().map_err(|e| e.to_string())? {
+        DecodingResult::U8(v) => (
+            v.iter().map(|x| f32::from(*x) / 255.0).collect(),
+            Depth::Byte,
+        ),
+        DecodingResult::U16(v) => (
+            v.iter().map(|x| f32::from(*x) / 65535.0).collect(),
+            Depth::Word,
+        ),
+        DecodingResult::U32(v) => (
+            v.iter()
+                .map(|x| (*x as f64 / u32::MAX as f64) as f32)
+                .collect(),
+            Depth::Float,
+        ),
+        DecodingResult::F32(v) => (v, Depth::Float),
+        DecodingResult::F64(v) => (v.iter().map(|x| *x as f32).collect(), Depth::Float),
         _ => return Err("TIFF sample format is not read (signed or 64-bit integers)".to_owned()),
     };
     let mut image = sized(width as usize, height as usize, channels, data)?;
-    image.wrap = wrap;
+    (image.wrap, image.depth) = (wrap, depth);
     Ok(image)
 }
 
@@ -120,14 +138,22 @@ fn png_image(path: &Path) -> Result<Image, String> {
     let info = reader.next_frame(&mut buffer).map_err(|e| e.to_string())?;
     buffer.truncate(info.buffer_size());
     let channels = info.color_type.samples();
-    let data = match info.bit_depth {
-        png::BitDepth::Sixteen => buffer
-            .chunks_exact(2)
-            .map(|b| f32::from(u16::from_be_bytes([b[0], b[1]])) / 65535.0)
-            .collect(),
-        _ => buffer.iter().map(|x| f32::from(*x) / 255.0).collect(),
+    let (data, depth) = match info.bit_depth {
+        png::BitDepth::Sixteen => (
+            buffer
+                .chunks_exact(2)
+                .map(|b| f32::from(u16::from_be_bytes([b[0], b[1]])) / 65535.0)
+                .collect(),
+            Depth::Word,
+        ),
+        _ => (
+            buffer.iter().map(|x| f32::from(*x) / 255.0).collect(),
+            Depth::Byte,
+        ),
     };
-    sized(info.width as usize, info.height as usize, channels, data)
+    let mut image = sized(info.width as usize, info.height as usize, channels, data)?;
+    image.depth = depth;
+    Ok(image)
 }
 
 /// The first layer of an OpenEXR file: red, green, blue and alpha first where it has them,
@@ -179,6 +205,7 @@ fn sized(width: usize, height: usize, channels: usize, data: Vec<f32>) -> Result
         height,
         channels,
         data,
+        depth: Depth::Float,
         wrap: None,
     })
 }

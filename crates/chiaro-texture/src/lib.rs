@@ -13,9 +13,11 @@
 mod cache;
 mod decode;
 mod lookup;
+mod make;
 mod mip;
 
 pub use cache::Textures;
-pub use decode::{read, Image};
+pub use decode::{read, Depth, Image};
 pub use lookup::{Filter, Footprint, Lookup};
+pub use make::make_texture;
 pub use mip::{MipMap, Wrap};

@@ -26,6 +26,15 @@ impl Wrap {
         }
     }
 
+    /// The mode's RenderMan name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Wrap::Black => "black",
+            Wrap::Clamp => "clamp",
+            Wrap::Periodic => "periodic",
+        }
+    }
+
     /// The texel a coordinate reads on an axis of `n` texels, if any.
     #[inline]
     fn place(self, x: i64, n: usize) -> Option<usize> {

@@ -11,15 +11,15 @@ use std::process::Command;
 use common::read_float_tiff;
 
 /// Renders a scene of `testsuite/textures/` with its shaders into a fresh folder of the
-/// given name (tests running at once each take their own); returns the folder and what
-/// the renderer reported.
-fn render(name: &str, folder: &str) -> (PathBuf, String) {
+/// given name (tests running at once each take their own); returns the folder, whether
+/// the renderer reported no error, and what it reported.
+fn render(name: &str, folder: &str) -> (PathBuf, bool, String) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../testsuite/textures")
         .join(name);
     let out = fresh(folder);
-    let stderr = render_file(&dir, &dir.join("scene.rib"), &out);
-    (out, stderr)
+    let (clean, stderr) = render_file(&dir, &dir.join("scene.rib"), &out);
+    (out, clean, stderr)
 }
 
 /// An empty folder of the given name for a test's pictures.
@@ -32,9 +32,9 @@ fn fresh(folder: &str) -> PathBuf {
     out
 }
 
-/// Renders `rib` with the shaders of the scene folder `dir` into `out`; returns what the
-/// renderer reported.
-fn render_file(dir: &Path, rib: &Path, out: &Path) -> String {
+/// Renders `rib` with the shaders of the scene folder `dir` into `out`; returns whether it
+/// reported no error, and what it reported.
+fn render_file(dir: &Path, rib: &Path, out: &Path) -> (bool, String) {
     let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
         .arg("render")
         .arg("--shaders")
@@ -44,9 +44,10 @@ fn render_file(dir: &Path, rib: &Path, out: &Path) -> String {
         .arg(rib)
         .output()
         .expect("chiaro runs");
-    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert!(o.status.success(), "{}: {stderr}", rib.display());
-    stderr
+    (
+        o.status.success(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
 }
 
 /// The checker's value at `(s, t)` of the texture: 256 texels, squares of 16, white
@@ -58,7 +59,9 @@ fn checker(s: f32, t: f32) -> f32 {
 
 #[test]
 fn a_checker_is_sharp_above_a_pixel_and_its_mean_below() {
-    let (out, stderr) = render("checker", "checker");
+    let (out, clean, stderr) = render("checker", "checker");
+    // The one error is the picture `MakeTexture` does not find (below).
+    assert!(!clean && stderr.matches("error").count() == 1, "{stderr}");
     // coarse.tif: a quarter of the texture over 64 × 64 pixels (`freq` 0.25): squares
     // sixteen pixels wide. Pixels two or more from a square's edge hold the square's value.
     let p = read_float_tiff(&out.join("coarse.tif"));
@@ -95,8 +98,32 @@ fn a_checker_is_sharp_above_a_pixel_and_its_mean_below() {
     // missing.tif: nothing read, zero, and said once with the name.
     let p = read_float_tiff(&out.join("missing.tif"));
     assert!(p.px.iter().all(|c| c[0] == 0.0));
-    assert_eq!(stderr.matches("nowhere.tif").count(), 1, "{stderr}");
+    assert_eq!(stderr.matches("\"nowhere.tif\"").count(), 1, "{stderr}");
     assert!(stderr.contains("is not found"), "{stderr}");
+    // made.tif: `MakeTexture` made the checker into `checker.tex` in the output folder,
+    // clamping along s, black beyond t, read at twice s and t.
+    assert!(out.join("checker.tex").is_file());
+    let p = read_float_tiff(&out.join("made.tif"));
+    let at = |x: usize, y: usize| p.px[y * 64 + x][0];
+    for y in 0..64 {
+        let t = 2.0 * (1.0 - (y as f32 + 0.5) / 64.0);
+        if t > 1.1 {
+            assert!((0..64).all(|x| at(x, y) == 0.0), "row {y} is not black");
+        } else if t < 0.9 {
+            // Beyond s = 1 the last column of texels, the same all along the row (but for
+            // the jitter of 64 samples).
+            assert!(
+                (37..64).all(|x| (at(x, y) - at(63, y)).abs() < 0.05),
+                "row {y}"
+            );
+        }
+    }
+    let right: f32 = (0..28).map(|y| at(50, 63 - y)).sum::<f32>() / 28.0;
+    assert!((right - 0.5).abs() < 0.1, "{right}");
+    assert!(
+        stderr.contains("error[REN0070]") && stderr.contains("\"nowhere.png\""),
+        "{stderr}"
+    );
 }
 
 /// A `.tx` file that OpenImageIO's `maketx` makes of the checker (tiled, compressed, with
@@ -116,12 +143,13 @@ fn a_texture_made_by_maketx_reads_as_the_image_it_was_made_of() {
         eprintln!("skipped: maketx is not installed here (pip install openimageio)");
         return;
     }
-    let (png, _) = render("checker", "checker-png");
+    let (png, _, _) = render("checker", "checker-png");
     let rib = std::fs::read_to_string(dir.join("scene.rib"))
         .unwrap()
         .replace("checker.png", &tx.display().to_string());
     std::fs::write(out.join("scene.rib"), rib).unwrap();
-    render_file(&dir, &out.join("scene.rib"), &out);
+    let (_, stderr) = render_file(&dir, &out.join("scene.rib"), &out);
+    assert_eq!(stderr.matches("error").count(), 1, "{stderr}");
     for picture in ["coarse.tif", "fine.tif"] {
         let read = |folder: &Path| std::fs::read(folder.join(picture)).unwrap();
         assert!(read(&png) == read(&out), "{picture}");

@@ -1,0 +1,118 @@
+//! Texture files of Chiaro's making (`MakeTexture`): the picture as a TIFF of the same
+//! channels and sample depth, uncompressed (the fastest to write and to read again), with
+//! the Pixar tags that `txmake` and `maketx` write, so other tools read its wrap modes too.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use tiff::encoder::colortype::{self, ColorType};
+use tiff::encoder::{TiffEncoder, TiffValue};
+use tiff::tags::Tag;
+
+use crate::decode::{Depth, Image};
+use crate::mip::Wrap;
+
+/// The Pixar TIFF tags of a texture's kind and wrap modes.
+const TEXTURE_FORMAT: u16 = 33302;
+pub(crate) const WRAP_MODES: u16 = 33303;
+
+/// Writes `image` to `to` as a texture that wraps as `wrap` says. Grey with alpha is
+/// refused: the `tiff` crate reads no TIFF of two channels back.
+pub fn make_texture(image: &Image, wrap: [Wrap; 2], to: &Path) -> Result<(), String> {
+    let (w, h) = (image.width as u32, image.height as u32);
+    let modes = format!("{},{}", wrap[0].name(), wrap[1].name());
+    let data = &image.data;
+    let bytes = || -> Vec<u8> {
+        data.iter()
+            .map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)
+            .collect()
+    };
+    let words = || -> Vec<u16> {
+        data.iter()
+            .map(|v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16)
+            .collect()
+    };
+    match (image.channels, image.depth) {
+        (1, Depth::Byte) => write::<colortype::Gray8>(to, w, h, &modes, &bytes()),
+        (3, Depth::Byte) => write::<colortype::RGB8>(to, w, h, &modes, &bytes()),
+        (4, Depth::Byte) => write::<colortype::RGBA8>(to, w, h, &modes, &bytes()),
+        (1, Depth::Word) => write::<colortype::Gray16>(to, w, h, &modes, &words()),
+        (3, Depth::Word) => write::<colortype::RGB16>(to, w, h, &modes, &words()),
+        (4, Depth::Word) => write::<colortype::RGBA16>(to, w, h, &modes, &words()),
+        (1, Depth::Float) => write::<colortype::Gray32Float>(to, w, h, &modes, data),
+        (3, Depth::Float) => write::<colortype::RGB32Float>(to, w, h, &modes, data),
+        (4, Depth::Float) => write::<colortype::RGBA32Float>(to, w, h, &modes, data),
+        (n, _) => Err(format!(
+            "a picture of {n} channels is not made into a texture yet (1, 3 or 4)"
+        )),
+    }
+}
+
+/// A file at `to` of one image of colour type `C`, with the texture's tags.
+fn write<C: ColorType>(
+    to: &Path,
+    w: u32,
+    h: u32,
+    modes: &str,
+    data: &[C::Inner],
+) -> Result<(), String>
+where
+    [C::Inner]: TiffValue,
+{
+    let file = File::create(to).map_err(|e| e.to_string())?;
+    let mut encoder = TiffEncoder::new(BufWriter::new(file)).map_err(|e| e.to_string())?;
+    let written = (|| {
+        let mut image = encoder.new_image::<C>(w, h)?;
+        image
+            .encoder()
+            .write_tag(Tag::Unknown(TEXTURE_FORMAT), "Plain Texture")?;
+        image.encoder().write_tag(Tag::Unknown(WRAP_MODES), modes)?;
+        image.write_data(data)
+    })();
+    written.map_err(|e: tiff::TiffError| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::decode::read;
+
+    #[test]
+    fn a_picture_of_two_channels_is_refused_with_why() {
+        let image = Image::from_fn(2, 2, 2, |_, _| vec![0.5, 1.0]);
+        let to = std::env::temp_dir().join(format!("chiaro-make2-{}.tex", std::process::id()));
+        let error = make_texture(&image, [Wrap::Black; 2], &to).unwrap_err();
+        assert!(error.contains("2 channels"), "{error}");
+    }
+
+    #[test]
+    fn a_made_texture_reads_back_its_texels_and_wrap_modes() {
+        let dir = std::env::temp_dir().join(format!("chiaro-make-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (channels, depth, step) in [
+            (1, Depth::Byte, 1.0 / 255.0),
+            (1, Depth::Word, 1.0 / 65535.0),
+            (3, Depth::Float, 0.0),
+            (4, Depth::Byte, 1.0 / 255.0),
+        ] {
+            let mut image = Image::from_fn(5, 3, channels, |x, y| {
+                (0..channels)
+                    .map(|c| (x + 5 * y + c) as f32 / 20.0)
+                    .collect()
+            });
+            image.depth = depth;
+            let path = dir.join(format!("made{channels}{depth:?}.tex"));
+            make_texture(&image, [Wrap::Periodic, Wrap::Clamp], &path).unwrap();
+            let back = read(&path).unwrap();
+            assert_eq!((back.width, back.height, back.channels), (5, 3, channels));
+            assert_eq!(
+                (back.wrap, back.depth),
+                (Some([Wrap::Periodic, Wrap::Clamp]), depth)
+            );
+            for (a, b) in back.data.iter().zip(&image.data) {
+                assert!((a - b).abs() <= step * 0.5 + 1e-7, "{channels}: {a} {b}");
+            }
+        }
+    }
+}
