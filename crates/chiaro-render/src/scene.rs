@@ -53,6 +53,11 @@ impl RendererServices for FrameServices<'_> {
         self.printed.push_str(text);
     }
 
+    fn textureinfo(&mut self, texture: &str, name: &str) -> Option<Answer> {
+        self.textures
+            .info(texture, name, &self.options.texture_path)
+    }
+
     fn rayinfo(&mut self, name: &str) -> Option<Answer> {
         let depth = self.tracer.map_or(0, |t| t.depth) as f32;
         match name {
@@ -88,6 +93,9 @@ impl RendererServices for FrameServices<'_> {
                 true
             }
             ("texture", _) => self.textures.texture(call, &self.options.texture_path),
+            ("environment", _) if !raytraced => {
+                self.textures.environment(call, &self.options.texture_path)
+            }
             _ => false,
         }
     }
@@ -415,7 +423,6 @@ const NOT_RENDERED: &[Request] = &[
     Request::ColorSamples,
     Request::Deformation,
     Request::MakeBump,
-    Request::MakeLatLongEnvironment,
     Request::MakeCubeFaceEnvironment,
     Request::MakeShadow,
     Request::SolidBegin,
@@ -540,8 +547,27 @@ impl CallSink for Renderer {
             Request::Hider => self.hider(ctx, text(&a[0]), call.params),
             Request::MakeTexture => {
                 let args = [0, 1, 2, 3, 4].map(|i| text(&a[i]));
-                self.textures
-                    .make(ctx, args, call.params, &self.options.texture_path);
+                let made = crate::textures::Made::Texture([args[2], args[3]]);
+                let (names, filter) = ([args[0], args[1]], args[4]);
+                self.textures.make(
+                    ctx,
+                    made,
+                    names,
+                    filter,
+                    call.params,
+                    &self.options.texture_path,
+                );
+            }
+            Request::MakeLatLongEnvironment => {
+                let (names, filter) = ([text(&a[0]), text(&a[1])], text(&a[2]));
+                self.textures.make(
+                    ctx,
+                    crate::textures::Made::LatLong,
+                    names,
+                    filter,
+                    call.params,
+                    &self.options.texture_path,
+                );
             }
             r if NOT_RENDERED.contains(&r) && self.unrendered.insert(r) => ctx.warning(
                 "REN0101",

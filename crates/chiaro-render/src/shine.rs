@@ -172,6 +172,10 @@ impl RendererServices for Shining<'_> {
         self.frame.rayinfo(name)
     }
 
+    fn textureinfo(&mut self, texture: &str, name: &str) -> Option<chiaro_vm::Answer> {
+        self.frame.textureinfo(texture, name)
+    }
+
     fn space(&mut self, name: &str) -> Option<Matrix4> {
         self.frame.space(name)
     }

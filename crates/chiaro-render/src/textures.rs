@@ -1,4 +1,5 @@
-//! `texture()` (RI spec §15.7.1): the texture a shader names, found through
+//! `texture()` (RI spec §15.7.1) and `environment()` on latitude-longitude maps (§15.7.2):
+//! the texture a shader names, found through
 //! `Option "searchpath" "texture"` and the scene's own folders, read once a world
 //! (`chiaro_texture::Textures`), and looked up over the footprint each point covers in it:
 //! the grid's differences of `s` and `t` to the next point along `u` and along `v` (what a
@@ -12,18 +13,30 @@
 //! said so, once, as are names it does not know. A file read directly (not made by
 //! `MakeTexture` or a texture tool) wraps `"periodic"`, as BMRT read plain TIFFs.
 //!
-//! `MakeTexture` writes its texture into the output folder, as displays are written, where
-//! lookups then find it (after the working folder, before the search path).
+//! `environment()`'s footprint is where the grid's differences of its direction fall on
+//! the map (`chiaro_texture::latlong`), or its four directions'; cube-face maps are not made
+//! yet.
+//!
+//! `MakeTexture` and `MakeLatLongEnvironment` write their maps into the output folder, as
+//! displays are written, where lookups then find them (after the working folder, before
+//! the search path).
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, PoisonError};
 
 use chiaro_ri::{Ctx, ParamList};
-use chiaro_texture::{Filter, Footprint, Lookup, Textures, Wrap};
-use chiaro_vm::{Grid, Plane, RendererCall, Src};
+use chiaro_texture::{latlong, Filter, Footprint, Lookup, Textures, Wrap};
+use chiaro_vm::{Answer, Grid, Plane, RendererCall, Src};
 
 use crate::calls::{optional, visited};
+
+/// What a `Make...` request makes: a texture of the given wrap modes, or a lat-long
+/// environment map.
+pub(crate) enum Made<'a> {
+    Texture([&'a str; 2]),
+    LatLong,
+}
 
 /// The textures of the world being rendered, the folder textures are made in, the scenes'
 /// folders to look in, and the file each name was found to mean (a grid's call looks once,
@@ -86,17 +99,59 @@ impl Texturing {
     /// Answers `texture(name[channel], ...)` into the call's result (float or colour):
     /// zero where the file cannot be found or read, said once with the reason.
     pub(crate) fn texture(&self, call: &mut RendererCall<'_>, path: &[String]) -> bool {
-        let Some(Some(name)) = call.strings.first().cloned() else {
-            return false;
-        };
-        let n = call.grid.len();
-        let lanes = visited(call.lanes);
         let Some((at, count)) = Coordinates::of(call) else {
             call.said.push(
                 "texture() without `s` and `t` here reads nothing: the result is 0".to_owned(),
             );
             return false;
         };
+        let grid = call.grid;
+        self.look_up(call, path, count, [Wrap::Periodic; 2], |i| {
+            Some(at.footprint(grid, i))
+        })
+    }
+
+    /// Answers `environment(name[channel], R)` (or its four-direction form) from a
+    /// latitude-longitude map (`chiaro_texture::latlong`), `R` in the space the shader
+    /// gives it in; a file not made as one is read as one, periodic across.
+    pub(crate) fn environment(&self, call: &mut RendererCall<'_>, path: &[String]) -> bool {
+        let given = fixed(call);
+        let grid = call.grid;
+        let count = given.len();
+        let step = |d: &Src<'_>, i: usize, along_u: bool| -> [f32; 3] {
+            std::array::from_fn(|k| difference(d, k, grid, i, along_u))
+        };
+        let wrap = [Wrap::Periodic, Wrap::Clamp];
+        match given.as_slice() {
+            [r] => self.look_up(call, path, count, wrap, |i| {
+                latlong::around(r.get::<3>(i), step(r, i, true), step(r, i, false))
+            }),
+            [r1, r2, r3, r4] => self.look_up(call, path, count, wrap, |i| {
+                latlong::corners([r1, r2, r3, r4].map(|r| r.get::<3>(i)))
+            }),
+            _ => false,
+        }
+    }
+
+    /// Answers a lookup into the call's result (float or colour) from the texture its
+    /// first argument names, whose coordinates take `count` arguments after the name and
+    /// give each point its place and footprint (`None`: the point reads nothing); a file
+    /// that says nothing of its wrap modes wraps as `wrap`. Zero where the file cannot be
+    /// found or read, said once with the reason.
+    fn look_up(
+        &self,
+        call: &mut RendererCall<'_>,
+        path: &[String],
+        count: usize,
+        wrap: [Wrap; 2],
+        at: impl Fn(usize) -> Option<([f32; 2], Footprint)>,
+    ) -> bool {
+        let Some(Some(name)) = call.strings.first().cloned() else {
+            return false;
+        };
+        let function = call.function;
+        let n = call.grid.len();
+        let lanes = visited(call.lanes);
         let first = call.channels.first().copied().unwrap_or(0) as usize;
         let (lookup, per_point) = options(call, count, first);
         let Some((layout, out)) = call.result.as_mut() else {
@@ -110,17 +165,17 @@ impl Texturing {
         }
         let Some(file) = self.find(&name, path) else {
             call.said.push(format!(
-                "texture \"{name}\" is not found (looked in {}): the result is 0",
+                "{function}() finds no \"{name}\" (looked in {}): the result is 0",
                 self.places(path)
             ));
             return true;
         };
-        let loaded = self.files.get(&file, [Wrap::Periodic; 2]);
+        let loaded = self.files.get(&file, wrap);
         let map = match loaded.as_ref() {
             Ok(map) => map,
             Err(why) => {
                 call.said.push(format!(
-                    "texture \"{}\" cannot be read ({why}): the result is 0",
+                    "{function}() cannot read \"{}\" ({why}): the result is 0",
                     file.display()
                 ));
                 return true;
@@ -128,7 +183,9 @@ impl Texturing {
         };
         let mut texel = [0.0f32; 3];
         for &lane in &lanes {
-            let (st, footprint) = at.footprint(call.grid, lane);
+            let Some((st, footprint)) = at(lane) else {
+                continue;
+            };
             let lookup = per_point.at(lookup, lane);
             map.filtered(st, footprint, &lookup, &mut texel[..comps]);
             for (k, v) in texel[..comps].iter().enumerate() {
@@ -136,6 +193,25 @@ impl Texturing {
             }
         }
         true
+    }
+}
+
+impl Texturing {
+    /// `textureinfo()`: of a texture that can be read, its `"resolution"` (two floats),
+    /// `"type"` (`"texture"`) and `"channels"`; a texture's matrices (`"viewingmatrix"`,
+    /// `"projectionmatrix"`) belong to shadow maps, which are not made yet, so those and
+    /// other names answer nothing.
+    pub(crate) fn info(&self, texture: &str, name: &str, path: &[String]) -> Option<Answer> {
+        let file = self.find(texture, path)?;
+        let loaded = self.files.get(&file, [Wrap::Periodic; 2]);
+        let map = loaded.as_ref().as_ref().ok()?;
+        let (w, h) = map.resolution();
+        match name {
+            "resolution" => Some(Answer::Floats(vec![w as f32, h as f32])),
+            "type" => Some(Answer::Strings(vec!["texture".to_owned()])),
+            "channels" => Some(Answer::Floats(vec![map.channels() as f32])),
+            _ => None,
+        }
     }
 }
 
@@ -150,13 +226,7 @@ impl<'a> Coordinates<'a> {
     /// The call's coordinates, and how many arguments they take after the name: those up
     /// to its first optional parameter's name (none, two or eight).
     fn of(call: &RendererCall<'a>) -> Option<(Coordinates<'a>, usize)> {
-        let given: Vec<Src<'a>> = call
-            .args
-            .iter()
-            .skip(1)
-            .take_while(|(l, _)| l.base != chiaro_bytecode::Base::String)
-            .map(|(_, s)| *s)
-            .collect();
+        let given = fixed(call);
         let at = match given.len() {
             0 => Coordinates::Point(call.global("s")?, call.global("t")?),
             2 => Coordinates::Point(given[0], given[1]),
@@ -170,12 +240,7 @@ impl<'a> Coordinates<'a> {
     fn footprint(&self, grid: &Grid, i: usize) -> ([f32; 2], Footprint) {
         match self {
             Coordinates::Point(s, t) => {
-                let step = |x: &Src<'_>, along_u: bool| match x.plane(0) {
-                    Plane::Varying(values) if values.len() == grid.len() => {
-                        grid.difference(values, 0, i, along_u)
-                    }
-                    _ => 0.0,
-                };
+                let step = |x: &Src<'_>, along_u: bool| difference(x, 0, grid, i, along_u);
                 let axes = [
                     [step(s, true), step(t, true)],
                     [step(s, false), step(t, false)],
@@ -188,6 +253,28 @@ impl<'a> Coordinates<'a> {
                 (centre, footprint)
             }
         }
+    }
+}
+
+/// A lookup's arguments after the name up to its first optional parameter's name: its
+/// coordinates or directions.
+fn fixed<'a>(call: &RendererCall<'a>) -> Vec<Src<'a>> {
+    call.args
+        .iter()
+        .skip(1)
+        .take_while(|(l, _)| l.base != chiaro_bytecode::Base::String)
+        .map(|(_, s)| *s)
+        .collect()
+}
+
+/// Component `k` of `x` at the next point along `u` (or `v`) less at point `i`: 0 where
+/// `x` is the same everywhere.
+fn difference(x: &Src<'_>, k: usize, grid: &Grid, i: usize, along_u: bool) -> f32 {
+    match x.plane(k) {
+        Plane::Varying(values) if values.len() == grid.len() => {
+            grid.difference(values, 0, i, along_u)
+        }
+        _ => 0.0,
     }
 }
 
@@ -240,21 +327,23 @@ fn options<'a>(call: &mut RendererCall<'a>, count: usize, first: usize) -> (Look
             "twidth" => per.twidth = v,
             "fill" => per.fill = v,
             "lerp" => lookup.lerp = p.value.at(0, 0) != 0.0,
-            "filter" => {
-                match p.text.as_deref().and_then(Filter::named) {
-                    Some(filter) => lookup.filter = filter,
-                    None => call.said.push(format!(
-                    "texture() filters with \"box\" or \"gaussian\", not {}: \"gaussian\" is used",
-                    p.text.as_deref().map_or("a number".to_owned(), |t| format!("\"{t}\""))
+            "filter" => match p.text.as_deref().and_then(Filter::named) {
+                Some(filter) => lookup.filter = filter,
+                None => call.said.push(format!(
+                    "{}() filters with \"box\" or \"gaussian\", not {}: \"gaussian\" is used",
+                    call.function,
+                    p.text
+                        .as_deref()
+                        .map_or("a number".to_owned(), |t| format!("\"{t}\""))
                 )),
-                }
-            }
-            "samples" => call.said.push(
-                "texture() needs no \"samples\": its probes follow each point's footprint"
-                    .to_owned(),
-            ),
+            },
+            "samples" => call.said.push(format!(
+                "{}() needs no \"samples\": its probes follow each point's footprint",
+                call.function
+            )),
             other => call.said.push(format!(
-                "texture() does not know the parameter \"{other}\": it is passed over"
+                "{}() does not know the parameter \"{other}\": it is passed over",
+                call.function
             )),
         }
     }
@@ -277,38 +366,47 @@ impl Texturing {
         all.join(", ")
     }
 
-    /// `MakeTexture picture texture swrap twrap filter swidth twidth`: the picture (found
-    /// as a texture is) written as a texture of the given wrap modes into the output folder.
-    /// The MIP levels are made when the texture is read, of 2 × 2 means whatever the filter:
-    /// a filter other than a box is said to be passed over.
+    /// `MakeTexture picture texture swrap twrap filter swidth twidth` and
+    /// `MakeLatLongEnvironment picture texture filter swidth twidth`: the picture (found as
+    /// a texture is) written as what `made` says into the output folder. The MIP levels are
+    /// made when the texture is read, of 2 × 2 means whatever the filter: a filter other
+    /// than a box is said to be passed over.
     pub(crate) fn make(
         &mut self,
         ctx: &mut Ctx<'_>,
-        args: [&str; 5],
+        made: Made<'_>,
+        [picture, texture]: [&str; 2],
+        filter: &str,
         params: &ParamList,
         path: &[String],
     ) {
-        let [picture, texture, swrap, twrap, filter] = args;
-        let wrap = [swrap, twrap].map(|name| {
-            Wrap::named(name).unwrap_or_else(|| {
-                ctx.warning(
-                    "REN0071",
-                    format!("`MakeTexture` knows the wrap modes \"black\", \"clamp\" and \"periodic\", not \"{name}\": \"black\" is used"),
-                );
-                Wrap::Black
-            })
-        });
+        let request = match made {
+            Made::Texture(_) => "MakeTexture",
+            Made::LatLong => "MakeLatLongEnvironment",
+        };
+        let wrap = match made {
+            Made::Texture(modes) => Some(modes.map(|name| {
+                Wrap::named(name).unwrap_or_else(|| {
+                    ctx.warning(
+                        "REN0071",
+                        format!("`MakeTexture` knows the wrap modes \"black\", \"clamp\" and \"periodic\", not \"{name}\": \"black\" is used"),
+                    );
+                    Wrap::Black
+                })
+            })),
+            Made::LatLong => None,
+        };
         if filter != "box" {
             ctx.warning(
                 "REN0072",
-                format!("`MakeTexture` makes its MIP levels of 2 × 2 means: the filter \"{filter}\" is passed over"),
+                format!("`{request}` makes its MIP levels of 2 × 2 means: the filter \"{filter}\" is passed over"),
             );
         }
         for p in params.iter() {
             ctx.warning(
                 "REN0072",
                 format!(
-                    "`MakeTexture` does not heed \"{}\": it is passed over",
+                    "`{request}` does not heed \"{}\": it is passed over",
                     p.name
                 ),
             );
@@ -317,23 +415,25 @@ impl Texturing {
             ctx.error(
                 "REN0070",
                 format!(
-                    "`MakeTexture` finds no picture \"{picture}\" (looked in {})",
+                    "`{request}` finds no picture \"{picture}\" (looked in {})",
                     self.places(path)
                 ),
             );
             return;
         };
         let to = self.made.join(texture);
-        let made = chiaro_texture::read(&from)
-            .and_then(|image| chiaro_texture::make_texture(&image, wrap, &to));
-        match made {
+        let written = chiaro_texture::read(&from).and_then(|image| match wrap {
+            Some(wrap) => chiaro_texture::make_texture(&image, wrap, &to),
+            None => chiaro_texture::make_latlong(&image, &to),
+        });
+        match written {
             Ok(()) => {
                 self.found = Mutex::default();
             }
             Err(why) => ctx.error(
                 "REN0070",
                 format!(
-                    "`MakeTexture` makes no texture \"{}\" of \"{}\": {why}",
+                    "`{request}` makes no texture \"{}\" of \"{}\": {why}",
                     to.display(),
                     from.display()
                 ),

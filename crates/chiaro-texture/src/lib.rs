@@ -12,6 +12,7 @@
 
 mod cache;
 mod decode;
+pub mod latlong;
 mod lookup;
 mod make;
 mod mip;
@@ -19,5 +20,5 @@ mod mip;
 pub use cache::Textures;
 pub use decode::{read, Depth, Image};
 pub use lookup::{Filter, Footprint, Lookup};
-pub use make::make_texture;
+pub use make::{make_latlong, make_texture};
 pub use mip::{MipMap, Wrap};

@@ -95,6 +95,23 @@ impl Footprint {
     }
 }
 
+#[cfg(test)]
+impl Footprint {
+    /// Whether two footprints agree within `within` of the larger's size.
+    pub(crate) fn near(&self, other: &Footprint, within: f32) -> bool {
+        let scale = [self.ss, self.tt, other.ss, other.tt]
+            .into_iter()
+            .fold(0.0f32, f32::max);
+        [
+            (self.ss, other.ss),
+            (self.st, other.st),
+            (self.tt, other.tt),
+        ]
+        .iter()
+        .all(|(a, b)| (a - b).abs() <= within * scale)
+    }
+}
+
 /// The most probes along a footprint: past this much longer than wide, it is read as
 /// this much, a little blurred across.
 const MOST_PROBES: usize = 16;

@@ -1,6 +1,7 @@
-//! Texture files of Chiaro's making (`MakeTexture`): the picture as a TIFF of the same
-//! channels and sample depth, uncompressed (the fastest to write and to read again), with
-//! the Pixar tags that `txmake` and `maketx` write, so other tools read its wrap modes too.
+//! Texture files of Chiaro's making (`MakeTexture`, `MakeLatLongEnvironment`): the picture
+//! as a TIFF of the same channels and sample depth, uncompressed (the fastest to write and
+//! to read again), with the Pixar tags that `txmake` and `maketx` write, so other tools read
+//! its kind and wrap modes too.
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -20,8 +21,25 @@ pub(crate) const WRAP_MODES: u16 = 33303;
 /// Writes `image` to `to` as a texture that wraps as `wrap` says. Grey with alpha is
 /// refused: the `tiff` crate reads no TIFF of two channels back.
 pub fn make_texture(image: &Image, wrap: [Wrap; 2], to: &Path) -> Result<(), String> {
+    make(image, wrap, "Plain Texture", to)
+}
+
+/// Writes `image`, a latitude-longitude picture (`latlong`), to `to` as an environment
+/// map: periodic across, clamped at the poles.
+pub fn make_latlong(image: &Image, to: &Path) -> Result<(), String> {
+    make(
+        image,
+        [Wrap::Periodic, Wrap::Clamp],
+        "LatLong Environment",
+        to,
+    )
+}
+
+/// A texture file of the kind `format` names (the Pixar tag's words).
+fn make(image: &Image, wrap: [Wrap; 2], format: &str, to: &Path) -> Result<(), String> {
     let (w, h) = (image.width as u32, image.height as u32);
     let modes = format!("{},{}", wrap[0].name(), wrap[1].name());
+    let tags = [format, &modes];
     let data = &image.data;
     let bytes = || -> Vec<u8> {
         data.iter()
@@ -34,27 +52,28 @@ pub fn make_texture(image: &Image, wrap: [Wrap; 2], to: &Path) -> Result<(), Str
             .collect()
     };
     match (image.channels, image.depth) {
-        (1, Depth::Byte) => write::<colortype::Gray8>(to, w, h, &modes, &bytes()),
-        (3, Depth::Byte) => write::<colortype::RGB8>(to, w, h, &modes, &bytes()),
-        (4, Depth::Byte) => write::<colortype::RGBA8>(to, w, h, &modes, &bytes()),
-        (1, Depth::Word) => write::<colortype::Gray16>(to, w, h, &modes, &words()),
-        (3, Depth::Word) => write::<colortype::RGB16>(to, w, h, &modes, &words()),
-        (4, Depth::Word) => write::<colortype::RGBA16>(to, w, h, &modes, &words()),
-        (1, Depth::Float) => write::<colortype::Gray32Float>(to, w, h, &modes, data),
-        (3, Depth::Float) => write::<colortype::RGB32Float>(to, w, h, &modes, data),
-        (4, Depth::Float) => write::<colortype::RGBA32Float>(to, w, h, &modes, data),
+        (1, Depth::Byte) => write::<colortype::Gray8>(to, w, h, tags, &bytes()),
+        (3, Depth::Byte) => write::<colortype::RGB8>(to, w, h, tags, &bytes()),
+        (4, Depth::Byte) => write::<colortype::RGBA8>(to, w, h, tags, &bytes()),
+        (1, Depth::Word) => write::<colortype::Gray16>(to, w, h, tags, &words()),
+        (3, Depth::Word) => write::<colortype::RGB16>(to, w, h, tags, &words()),
+        (4, Depth::Word) => write::<colortype::RGBA16>(to, w, h, tags, &words()),
+        (1, Depth::Float) => write::<colortype::Gray32Float>(to, w, h, tags, data),
+        (3, Depth::Float) => write::<colortype::RGB32Float>(to, w, h, tags, data),
+        (4, Depth::Float) => write::<colortype::RGBA32Float>(to, w, h, tags, data),
         (n, _) => Err(format!(
             "a picture of {n} channels is not made into a texture yet (1, 3 or 4)"
         )),
     }
 }
 
-/// A file at `to` of one image of colour type `C`, with the texture's tags.
+/// A file at `to` of one image of colour type `C`, with the texture's tags: its kind and
+/// wrap modes.
 fn write<C: ColorType>(
     to: &Path,
     w: u32,
     h: u32,
-    modes: &str,
+    [format, modes]: [&str; 2],
     data: &[C::Inner],
 ) -> Result<(), String>
 where
@@ -66,7 +85,7 @@ where
         let mut image = encoder.new_image::<C>(w, h)?;
         image
             .encoder()
-            .write_tag(Tag::Unknown(TEXTURE_FORMAT), "Plain Texture")?;
+            .write_tag(Tag::Unknown(TEXTURE_FORMAT), format)?;
         image.encoder().write_tag(Tag::Unknown(WRAP_MODES), modes)?;
         image.write_data(data)
     })();

@@ -167,6 +167,14 @@ pub trait RendererServices {
         None
     }
 
+    /// `textureinfo(texture, name, v)`: what is known of a texture file (`"resolution"`,
+    /// `"type"`, `"channels"`...); `None` where there is no such texture or it does not
+    /// say.
+    fn textureinfo(&mut self, texture: &str, name: &str) -> Option<Answer> {
+        let _ = (texture, name);
+        None
+    }
+
     /// `rayinfo(name, v)`: what is known of the ray whose hit is being shaded (`"depth"`
     /// is 0 on the camera's grids).
     fn rayinfo(&mut self, name: &str) -> Option<Answer> {

@@ -99,7 +99,7 @@ fn a_checker_is_sharp_above_a_pixel_and_its_mean_below() {
     let p = read_float_tiff(&out.join("missing.tif"));
     assert!(p.px.iter().all(|c| c[0] == 0.0));
     assert_eq!(stderr.matches("\"nowhere.tif\"").count(), 1, "{stderr}");
-    assert!(stderr.contains("is not found"), "{stderr}");
+    assert!(stderr.contains("texture() finds no"), "{stderr}");
     // made.tif: `MakeTexture` made the checker into `checker.tex` in the output folder,
     // clamping along s, black beyond t, read at twice s and t.
     assert!(out.join("checker.tex").is_file());
@@ -124,6 +124,19 @@ fn a_checker_is_sharp_above_a_pixel_and_its_mean_below() {
         stderr.contains("error[REN0070]") && stderr.contains("\"nowhere.png\""),
         "{stderr}"
     );
+    // info.tif: textureinfo() of the checker, 256 wide, one channel, a texture; nothing of
+    // a file that is not there.
+    let p = read_float_tiff(&out.join("info.tif"));
+    for y in 0..8 {
+        for x in 0..16 {
+            let want = if x < 8 { [0.5, 0.25, 1.0] } else { [0.0; 3] };
+            let got = p.px[y * 16 + x];
+            assert!(
+                (0..3).all(|c| (got[c] - want[c]).abs() < 1e-6),
+                "({x}, {y}): {got:?}"
+            );
+        }
+    }
 }
 
 /// A `.tx` file that OpenImageIO's `maketx` makes of the checker (tiled, compressed, with
@@ -154,4 +167,36 @@ fn a_texture_made_by_maketx_reads_as_the_image_it_was_made_of() {
         let read = |folder: &Path| std::fs::read(folder.join(picture)).unwrap();
         assert!(read(&png) == read(&out), "{picture}");
     }
+}
+
+/// A lat-long environment map made by `MakeLatLongEnvironment` is read where the RI spec
+/// places each direction (`testsuite/textures/environment`): a map whose texels hold
+/// their own `s` and `t`, looked up along the direction the spec gives each place, reads
+/// the place back, but at the seam and near the poles (where the footprint spreads across
+/// longitudes). The mirror sphere in `forest.exr` is there to be looked at.
+#[test]
+fn a_latlong_map_is_read_where_the_spec_places_each_direction() {
+    let (out, clean, stderr) = render("environment", "environment");
+    assert!(clean && stderr.is_empty(), "{stderr}");
+    let p = read_float_tiff(&out.join("latlong.tif"));
+    let mut checked = 0;
+    for y in 0..64 {
+        for x in 0..64 {
+            let (s, t) = ((x as f32 + 0.5) / 64.0, (y as f32 + 0.5) / 64.0);
+            if !(0.05..0.95).contains(&s) || !(0.15..0.85).contains(&t) {
+                continue;
+            }
+            // Within the jitter of a pixel's four samples (their mean is at most a quarter
+            // of a pixel from its centre).
+            let got = p.px[y * 64 + x];
+            let close = (got[0] - s).abs() < 0.0045 && (got[1] - t).abs() < 0.0045;
+            assert!(
+                close && got[2] == 0.0,
+                "({x}, {y}): {got:?}, not ({s}, {t}, 0)"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 2000, "{checked}");
+    assert!(out.join("forest.tif").is_file());
 }

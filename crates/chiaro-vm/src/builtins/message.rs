@@ -47,6 +47,14 @@ pub fn option(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
     answer(ex, dst, args[1], found);
 }
 
+/// `textureinfo(texture, name, v)`: 0 where the texture is not there (so a shader may test
+/// for it), or the renderer does not know the name.
+pub fn textureinfo(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
+    let (texture, name) = (ex.text(args[0]), ex.text(args[1]));
+    let found = ex.services.textureinfo(&texture, &name);
+    answer(ex, dst, args[2], found);
+}
+
 pub fn attribute(ex: &mut Exec<'_>, _: u32, dst: Option<Reg>, args: &[Reg]) {
     let name = ex.text(args[0]);
     let found = ex.services.attribute(&name);

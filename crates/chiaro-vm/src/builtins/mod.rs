@@ -108,6 +108,7 @@ static TABLE: &[(&str, Impl)] = &[
     ("attribute", message::attribute),
     ("rendererinfo", message::rendererinfo),
     ("rayinfo", message::rayinfo),
+    ("textureinfo", message::textureinfo),
     ("raydepth", message::raydepth),
     ("raylevel", message::raydepth),
     ("isshadowray", message::isshadowray),

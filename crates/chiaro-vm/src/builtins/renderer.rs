@@ -23,7 +23,6 @@ const RENDERER: &[&str] = &[
     "texture",
     "environment",
     "shadow",
-    "textureinfo",
     "trace",
     "occlusion",
     "indirectdiffuse",
