@@ -143,6 +143,16 @@ impl CameraOptions {
 }
 
 impl Camera {
+    /// What a shadow map made from this camera carries (`chiaro_texture::ShadowMap`): the
+    /// matrices from world space to camera space and to the screen, the screen window
+    /// normalized to span −1 to 1 each way.
+    pub fn shadow_views(&self) -> [chiaro_texture::Matrix; 2] {
+        let [l, r, b, t] = self.screen_window.map(f64::from);
+        let normalized = Matrix4::translate(-(l + r) * 0.5, -(b + t) * 0.5, 0.0)
+            * Matrix4::scale(2.0 / (r - l), 2.0 / (t - b), 1.0);
+        let screen = self.camera_from_world * self.screen_from_camera * normalized;
+        [self.camera_from_world, screen].map(|m| m.m.map(|row| row.map(|x| x as f32)))
+    }
     /// Whether the projection divides by depth (so nothing at or behind the eye plane can
     /// be projected), as `Projection "perspective"` does and `"orthographic"` does not.
     pub fn perspective(&self) -> bool {

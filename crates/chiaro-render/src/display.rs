@@ -34,6 +34,8 @@ enum Format {
     Tiff,
     Png,
     Exr,
+    /// A float TIFF of depth carrying the camera's matrices.
+    Shadow,
 }
 
 /// The drivers that show a picture on screen in other renderers.
@@ -81,6 +83,7 @@ pub fn write(
     film: &Film,
     (q, depth): (&Quantize, &Quantize),
     dir: &Path,
+    views: Option<&[chiaro_texture::Matrix; 2]>,
 ) -> Result<Vec<Written>, String> {
     let (chans, colour) = channels(&display.mode, film);
     let q = display
@@ -104,32 +107,29 @@ pub fn write(
             quantize: None,
             ..display.clone()
         };
-        let mut written = vec![write_channels(display, film, &q, &colour_only, dir)?];
-        written.push(write_channels(&beside, film, depth, &[4], dir)?);
+        let mut written = vec![write_channels(display, film, &q, &colour_only, dir, views)?];
+        written.push(write_channels(&beside, film, depth, &[4], dir, views)?);
         return Ok(written);
     }
-    Ok(vec![write_channels(display, film, &q, &chans, dir)?])
+    Ok(vec![write_channels(display, film, &q, &chans, dir, views)?])
 }
 
-/// Writes the film channels `chans` of `film` as the display says.
+/// Writes the film channels `chans` of `film` as the display says; a `"shadow"` display
+/// writes its depth, as floats, with the camera's `views` (`Camera::shadow_views`), a
+/// shadow map for `shadow()`.
 fn write_channels(
     display: &Display,
     film: &Film,
     q: &Quantize,
     chans: &[usize],
     dir: &Path,
+    views: Option<&[chiaro_texture::Matrix; 2]>,
 ) -> Result<Written, String> {
     let mut notes = Vec::new();
     let driver = display.driver.to_ascii_lowercase();
     let (format, name) = match driver.as_str() {
         "file" | "tiff" | "tif" | "zfile" => (Format::Tiff, display.name.clone()),
-        "shadow" => {
-            notes.push(format!(
-                "shadow maps come with textures: {} holds the depth as a float TIFF",
-                display.name
-            ));
-            (Format::Tiff, display.name.clone())
-        }
+        "shadow" => (Format::Shadow, display.name.clone()),
         "png" => (Format::Png, display.name.clone()),
         "openexr" | "exr" => (Format::Exr, display.name.clone()),
         d if VIEWERS.contains(&d) => {
@@ -189,7 +189,8 @@ fn write_channels(
         notes.push(format!("made the folder {}", folder.display()));
     }
     let result = match format {
-        Format::Tiff => write_tiff(&temporary, film, q, chans),
+        Format::Tiff => write_tiff(&temporary, film, q, chans, None),
+        Format::Shadow => write_tiff(&temporary, film, &FLOATS, &[4], views),
         Format::Png => {
             if q.one == 0 {
                 notes.push("PNG holds no floats: 16-bit values were written".into());
@@ -319,7 +320,15 @@ fn rgba_row_here<T, S: Fn(f32) -> T>(
 
 /// Writes the film as TIFF strips, each quantized straight into the file's type as it
 /// is written: a float copy of an HD frame would be 44 MB, and an 8-bit one 11 MB.
-fn write_tiff(path: &Path, film: &Film, q: &Quantize, chans: &[usize]) -> Result<(), String> {
+/// A TIFF of the film's channels `chans`; with `shadow`, the Pixar tags of a shadow map
+/// (its kind and the views' matrices), as PRMan's `txmake -shadow` writes them.
+fn write_tiff(
+    path: &Path,
+    film: &Film,
+    q: &Quantize,
+    chans: &[usize],
+    shadow: Option<&[chiaro_texture::Matrix; 2]>,
+) -> Result<(), String> {
     use tiff::encoder::{colortype, TiffEncoder};
     use tiff::tags::Tag;
     let file = File::create(path).map_err(|e| e.to_string())?;
@@ -336,6 +345,19 @@ fn write_tiff(path: &Path, film: &Film, q: &Quantize, chans: &[usize]) -> Result
                     .encoder()
                     .write_tag(Tag::ExtraSamples, &[1u16][..])
                     .map_err(|e| e.to_string())?;
+            }
+            if let Some([camera, screen]) = shadow {
+                let tags = [
+                    (chiaro_texture::WORLD_TO_CAMERA, camera),
+                    (chiaro_texture::WORLD_TO_SCREEN, screen),
+                ];
+                for (tag, m) in tags {
+                    let values: Vec<f32> = m.iter().flatten().copied().collect();
+                    image
+                        .encoder()
+                        .write_tag(Tag::Unknown(tag), &values[..])
+                        .map_err(|e| e.to_string())?;
+                }
             }
             let mut y = 0;
             while let count @ 1.. = image.next_strip_sample_count() as usize {
@@ -550,6 +572,12 @@ mod tests {
         Scratch(dir)
     }
 
+    /// The first file `write` makes of `film` for `d` in `dir`, quantized as by default.
+    fn write_one(d: &Display, film: &Film, dir: &Path) -> Written {
+        let q = FrameOptions::default().color;
+        write(d, film, (&q, &q), dir, None).unwrap().remove(0)
+    }
+
     fn display(name: &str, driver: &str, mode: &str, sample_type: Option<&str>) -> Display {
         Display {
             name: name.into(),
@@ -588,11 +616,8 @@ mod tests {
     #[test]
     fn an_absolute_name_in_a_folder_not_on_this_machine_is_written_in_the_output_folder() {
         let (film, dir) = (film(), scratch("absolute"));
-        let q = FrameOptions::default().color;
         let name = "//chiaro-no-such-drive/images/a.tif";
-        let written = write(&display(name, "file", "rgba", None), &film, (&q, &q), &dir)
-            .unwrap()
-            .remove(0);
+        let written = write_one(&display(name, "file", "rgba", None), &film, &dir);
         assert_eq!(written.path, dir.join("a.tif"));
         assert_eq!(
             written.notes,
@@ -604,9 +629,8 @@ mod tests {
     #[test]
     fn exr_float_keeps_the_film_exactly_whatever_quantize_says() {
         let (film, dir) = (film(), scratch("float"));
-        let q = FrameOptions::default().color;
         let d = display("f.exr", "openexr", "rgba", Some("float"));
-        let written = write(&d, &film, (&q, &q), &dir).unwrap().remove(0);
+        let written = write_one(&d, &film, &dir);
         assert_eq!(written.path, dir.join("f.exr"));
         assert!(written.notes.is_empty(), "{:?}", written.notes);
         assert!(!dir.join("f.chiaro-partial").exists());
@@ -623,10 +647,7 @@ mod tests {
     #[test]
     fn exr_is_half_by_default_within_half_precision() {
         let (film, dir) = (film(), scratch("half"));
-        let q = FrameOptions::default().color;
-        let written = write(&display("h.exr", "exr", "rgb", None), &film, (&q, &q), &dir)
-            .unwrap()
-            .remove(0);
+        let written = write_one(&display("h.exr", "exr", "rgb", None), &film, &dir);
         let channels = read_exr(&written.path);
         let names: Vec<&str> = channels.iter().map(|c| c.0.as_str()).collect();
         assert_eq!(names, ["B", "G", "R"]);
@@ -646,9 +667,8 @@ mod tests {
     #[test]
     fn exr_alpha_alone_and_an_unknown_sample_type_is_named() {
         let (film, dir) = (film(), scratch("alpha"));
-        let q = FrameOptions::default().color;
         let d = display("a.exr", "openexr", "a", Some("double"));
-        let written = write(&d, &film, (&q, &q), &dir).unwrap().remove(0);
+        let written = write_one(&d, &film, &dir);
         assert_eq!(written.notes.len(), 1);
         assert!(
             written.notes[0].contains("\"double\""),

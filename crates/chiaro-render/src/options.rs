@@ -75,6 +75,8 @@ pub struct FrameOptions {
     /// `Option "searchpath" "texture"`: folders a texture's name is looked for in, after
     /// the working folder and before the scene's own.
     pub texture_path: Vec<String>,
+    /// `Option "shadow" "bias"`: the bias of shadow-map lookups that give none.
+    pub shadow_bias: Option<f32>,
 }
 
 impl Default for FrameOptions {
@@ -108,6 +110,7 @@ impl Default for FrameOptions {
             displays: Vec::new(),
             imager: None,
             texture_path: Vec::new(),
+            shadow_bias: None,
         }
     }
 }

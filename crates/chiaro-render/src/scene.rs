@@ -96,6 +96,15 @@ impl RendererServices for FrameServices<'_> {
             ("environment", _) if !raytraced => {
                 self.textures.environment(call, &self.options.texture_path)
             }
+            ("shadow", _) if !raytraced => {
+                let to_world = self
+                    .space("world")
+                    .and_then(|m| m.inverse())
+                    .unwrap_or(chiaro_math::Matrix4::IDENTITY);
+                let bias = self.options.shadow_bias;
+                self.textures
+                    .shadow(call, &self.options.texture_path, &to_world, bias)
+            }
             _ => false,
         }
     }
@@ -337,7 +346,8 @@ impl Renderer {
                 _ => d,
             };
             let quantize = (&options.color, &options.depth);
-            match display::write(&d, &film, quantize, &self.output_dir) {
+            let views = self.camera.as_ref().map(Camera::shadow_views);
+            match display::write(&d, &film, quantize, &self.output_dir, views.as_ref()) {
                 Ok(written) => {
                     for w in written {
                         for note in w.notes {
@@ -673,6 +683,25 @@ impl CallSink for Renderer {
                 }
                 if let Some(p) = call.params.get("eyesplits") {
                     self.eye_splits(ctx, p.value.as_ref());
+                }
+            }
+            Request::Option if text(&a[0]) == "shadow" => {
+                for (name, value) in shader_params(call.params) {
+                    match (name.as_str(), value) {
+                        ("bias", Answer::Floats(v)) if !v.is_empty() => {
+                            self.options.shadow_bias = Some(v[0]);
+                        }
+                        _ => {
+                            if self.unheeded.insert(format!("shadow:{name}")) {
+                                ctx.warning(
+                                    "REN0061",
+                                    format!(
+                                        "`Option \"shadow\" \"{name}\"` is not used by Chiaro yet"
+                                    ),
+                                );
+                            }
+                        }
+                    }
                 }
             }
             Request::Option if matches!(text(&a[0]), "trace" | "render") => {

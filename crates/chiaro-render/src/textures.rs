@@ -17,6 +17,10 @@
 //! the map (`chiaro_texture::latlong`), or its four directions'; cube-face maps are not made
 //! yet.
 //!
+//! `shadow()` is percentage-closer filtering of a shadow map (`chiaro_texture::ShadowMap`,
+//! which a frame displaying `"shadow"` writes) over where the grid's differences of `P` fall
+//! in the map.
+//!
 //! `MakeTexture` and `MakeLatLongEnvironment` write their maps into the output folder, as
 //! displays are written, where lookups then find them (after the working folder, before
 //! the search path).
@@ -25,8 +29,9 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, PoisonError};
 
+use chiaro_math::{Matrix4, Point3};
 use chiaro_ri::{Ctx, ParamList};
-use chiaro_texture::{latlong, Filter, Footprint, Lookup, Textures, Wrap};
+use chiaro_texture::{latlong, Files, Filter, Footprint, Lookup, ShadowMap, Textures, Wrap};
 use chiaro_vm::{Answer, Grid, Plane, RendererCall, Src};
 
 use crate::calls::{optional, visited};
@@ -43,6 +48,7 @@ pub(crate) enum Made<'a> {
 /// not in every folder again).
 pub struct Texturing {
     files: Textures,
+    shadows: Files<ShadowMap>,
     made: PathBuf,
     scenes: Vec<PathBuf>,
     found: Mutex<HashMap<String, Option<PathBuf>>>,
@@ -53,6 +59,7 @@ impl Texturing {
     pub fn new(made: &Path) -> Texturing {
         Texturing {
             files: Textures::new(),
+            shadows: Files::new(),
             made: made.to_owned(),
             scenes: Vec::new(),
             found: Mutex::default(),
@@ -70,6 +77,7 @@ impl Texturing {
     /// written them).
     pub fn forget(&mut self) {
         self.files = Textures::new();
+        self.shadows = Files::new();
         self.found = Mutex::default();
     }
 
@@ -213,6 +221,139 @@ impl Texturing {
             _ => None,
         }
     }
+}
+
+/// A shadow lookup's bias where neither the call nor `Option "shadow" "bias"` gives one:
+/// how much nearer than a point, in the map's camera units, a surface in the map must be
+/// to shadow it.
+const SHADOW_BIAS: f32 = 0.05;
+
+impl Texturing {
+    /// Answers `shadow(name, P)` (or its four-point form) from a shadow map
+    /// (`chiaro_texture::ShadowMap`) into the call's float result: the share of the point's
+    /// footprint in the map (what the grid's differences of `P` span there, times
+    /// `"width"`, plus `"blur"`) where something lies nearer the light than the point, by
+    /// more than `"bias"`, from `"samples"` stratified samples (16 unless asked).
+    /// `to_world` takes the shader's current space to world space.
+    pub(crate) fn shadow(
+        &self,
+        call: &mut RendererCall<'_>,
+        path: &[String],
+        to_world: &Matrix4,
+        bias: Option<f32>,
+    ) -> bool {
+        let Some(Some(name)) = call.strings.first().cloned() else {
+            return false;
+        };
+        let given = fixed(call);
+        let (lanes, grid) = (visited(call.lanes), call.grid);
+        let mut options = ShadowOptions {
+            samples: 16,
+            bias: bias.unwrap_or(SHADOW_BIAS),
+            blur: 0.0,
+            width: [1.0; 2],
+        };
+        for p in optional(&call.args, &call.strings, 1 + given.len()) {
+            let v = p.value.at(0, 0);
+            match p.name.as_str() {
+                "samples" => options.samples = v.round().clamp(1.0, 1024.0) as usize,
+                "bias" => options.bias = v,
+                "blur" => options.blur = v.max(0.0),
+                "width" => options.width = [v.max(0.0); 2],
+                "swidth" => options.width[0] = v.max(0.0),
+                "twidth" => options.width[1] = v.max(0.0),
+                other => call.said.push(format!(
+                    "shadow() does not heed \"{other}\" yet: it is passed over"
+                )),
+            }
+        }
+        let Some((_, out)) = call.result.as_mut() else {
+            return true;
+        };
+        for &lane in &lanes {
+            out[lane] = 0.0;
+        }
+        let Some(file) = self.find(&name, path) else {
+            call.said.push(format!(
+                "shadow() finds no \"{name}\" (looked in {}): nothing is shadowed",
+                self.places(path)
+            ));
+            return true;
+        };
+        let loaded = self.shadows.get_made(&file, ShadowMap::new);
+        let map = match loaded.as_ref() {
+            Ok(map) => map,
+            Err(why) => {
+                call.said.push(format!(
+                    "shadow() cannot read \"{}\" ({why}): nothing is shadowed",
+                    file.display()
+                ));
+                return true;
+            }
+        };
+        let world = |p: [f32; 3]| {
+            let q = to_world.transform_point(Point3::new(p[0], p[1], p[2]));
+            [q.x, q.y, q.z]
+        };
+        for &lane in &lanes {
+            let found = match given.as_slice() {
+                [p] => {
+                    let at = p.get::<3>(lane);
+                    let beside = |along_u: bool| {
+                        let d: [f32; 3] =
+                            std::array::from_fn(|k| difference(p, k, grid, lane, along_u));
+                        world(std::array::from_fn(|k| at[k] + d[k]))
+                    };
+                    map.place(world(at)).map(|(st, z)| {
+                        let spans = [beside(true), beside(false)].map(|q| {
+                            map.place(q)
+                                .map_or([0.0; 2], |(o, _)| [o[0] - st[0], o[1] - st[1]])
+                        });
+                        let half = [0, 1].map(|k| {
+                            0.5 * options.width[k] * (spans[0][k].abs() + spans[1][k].abs())
+                                + 0.5 * options.blur
+                        });
+                        (st, z, half)
+                    })
+                }
+                [a, b, c, d] => {
+                    let placed: Option<Vec<([f32; 2], f32)>> = [a, b, c, d]
+                        .iter()
+                        .map(|p| map.place(world(p.get::<3>(lane))))
+                        .collect();
+                    placed.map(|corners| {
+                        let mid = |k: usize| corners.iter().map(|(st, _)| st[k]).sum::<f32>() / 4.0;
+                        let st = [mid(0), mid(1)];
+                        let z = corners.iter().map(|(_, z)| z).sum::<f32>() / 4.0;
+                        let half = [0, 1].map(|k| {
+                            let (lo, hi) = corners
+                                .iter()
+                                .fold((f32::MAX, f32::MIN), |(lo, hi), (p, _)| {
+                                    (lo.min(p[k]), hi.max(p[k]))
+                                });
+                            0.5 * options.width[k] * (hi - lo) + 0.5 * options.blur
+                        });
+                        (st, z, half)
+                    })
+                }
+                _ => None,
+            };
+            if let Some((st, z, half)) = found {
+                let seed =
+                    st[0].to_bits() ^ st[1].to_bits().rotate_left(16) ^ z.to_bits().rotate_left(8);
+                out[lane] = map.occlusion(st, half, z, options.bias, options.samples, seed);
+            }
+        }
+        true
+    }
+}
+
+/// A shadow lookup's parameters.
+struct ShadowOptions {
+    samples: usize,
+    bias: f32,
+    blur: f32,
+    width: [f32; 2],
 }
 
 /// Where the call reads: `s` and `t` (the shader's own, or passed), whose footprint is

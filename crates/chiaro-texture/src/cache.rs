@@ -1,40 +1,60 @@
-//! The textures of a frame, each file read and made into a pyramid once, by whichever
-//! thread first asks for it, while the others wait for that one file only.
+//! The textures of a frame, each file read and made into what is looked up in it (a
+//! pyramid, a shadow map) once, by whichever thread first asks for it, while the others
+//! wait for that one file only.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
-use crate::decode::read;
+use crate::decode::{read, Image};
 use crate::mip::{MipMap, Wrap};
 
-/// A file's texture, or why there is none.
-pub type Loaded = Arc<Result<MipMap, String>>;
+/// What a file was made into, or why it was not.
+pub type Loaded<T> = Arc<Result<T, String>>;
 
-/// The textures read so far, by file.
-#[derive(Default)]
-pub struct Textures {
-    files: Mutex<HashMap<PathBuf, Arc<OnceLock<Loaded>>>>,
+/// What the files read so far were made into, by file.
+pub struct Files<T> {
+    files: Mutex<HashMap<PathBuf, Arc<OnceLock<Loaded<T>>>>>,
 }
 
-impl Textures {
-    pub fn new() -> Textures {
-        Textures::default()
+impl<T> Default for Files<T> {
+    fn default() -> Files<T> {
+        Files {
+            files: Mutex::default(),
+        }
+    }
+}
+
+/// Textures, as MIP pyramids.
+pub type Textures = Files<MipMap>;
+
+impl<T> Files<T> {
+    pub fn new() -> Files<T> {
+        Files::default()
     }
 
-    /// The texture of the file at `path` (read the first time), wrapping as the file says
-    /// or, where it says nothing, as `wrap`.
-    pub fn get(&self, path: &Path, wrap: [Wrap; 2]) -> Loaded {
+    /// What the file at `path` was made into by `make` (read and made the first time).
+    pub fn get_made(
+        &self,
+        path: &Path,
+        make: impl FnOnce(Image) -> Result<T, String>,
+    ) -> Loaded<T> {
         let slot = {
             let mut files = self.files.lock().unwrap_or_else(PoisonError::into_inner);
             Arc::clone(files.entry(path.to_path_buf()).or_default())
         };
-        Arc::clone(slot.get_or_init(|| {
-            Arc::new(read(path).map(|image| {
-                let wrap = image.wrap.unwrap_or(wrap);
-                MipMap::new(image, wrap)
-            }))
-        }))
+        Arc::clone(slot.get_or_init(|| Arc::new(read(path).and_then(make))))
+    }
+}
+
+impl Textures {
+    /// The texture of the file at `path` (read the first time), wrapping as the file says
+    /// or, where it says nothing, as `wrap`.
+    pub fn get(&self, path: &Path, wrap: [Wrap; 2]) -> Loaded<MipMap> {
+        self.get_made(path, |image| {
+            let wrap = image.wrap.unwrap_or(wrap);
+            Ok(MipMap::new(image, wrap))
+        })
     }
 }
 

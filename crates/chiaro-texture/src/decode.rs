@@ -10,6 +10,7 @@ use std::io::{BufReader, Read};
 use std::path::Path;
 
 use crate::mip::Wrap;
+use crate::shadow::Matrix;
 
 /// An image as floats, `channels` per texel, rows top to bottom; the depth its file held
 /// them at, and how it wraps where its file says.
@@ -21,6 +22,9 @@ pub struct Image {
     pub data: Vec<f32>,
     pub depth: Depth,
     pub wrap: Option<[Wrap; 2]>,
+    /// A shadow map's matrices from world space to its camera and to its screen (the
+    /// Pixar tags 33306 and 33305), where the file carries them.
+    pub shadow: Option<[Matrix; 2]>,
 }
 
 /// How a file held its samples: a texture made of it keeps them so.
@@ -56,8 +60,21 @@ impl Image {
             data,
             depth: Depth::Float,
             wrap: None,
+            shadow: None,
         }
     }
+}
+
+/// A matrix a TIFF tag holds as sixteen floats, row by row.
+fn matrix_tag<R: std::io::Read + std::io::Seek>(
+    decoder: &mut tiff::decoder::Decoder<R>,
+    tag: u16,
+) -> Option<Matrix> {
+    let values = decoder
+        .get_tag_f32_vec(tiff::tags::Tag::Unknown(tag))
+        .ok()?;
+    (values.len() == 16)
+        .then(|| std::array::from_fn(|r| std::array::from_fn(|c| values[4 * r + c])))
 }
 
 /// The wrap modes of a `wrapmodes` text (`"periodic,clamp"`; one name for both axes).
@@ -105,6 +122,9 @@ fn tiff_image(path: &Path) -> Result<Image, String> {
         .get_tag_ascii_string(tiff::tags::Tag::Unknown(crate::make::WRAP_MODES))
         .ok()
         .and_then(|text| wrap_modes(&text));
+    let shadow = matrix_tag(&mut decoder, crate::make::WORLD_TO_CAMERA)
+        .zip(matrix_tag(&mut decoder, crate::make::WORLD_TO_SCREEN))
+        .map(|(camera, screen)| [camera, screen]);
     let (data, depth): (Vec<f32>, Depth) = match decoder.read_image().map_err(|e| e.to_string())? {
         DecodingResult::U8(v) => (
             v.iter().map(|x| f32::from(*x) / 255.0).collect(),
@@ -125,7 +145,7 @@ fn tiff_image(path: &Path) -> Result<Image, String> {
         _ => return Err("TIFF sample format is not read (signed or 64-bit integers)".to_owned()),
     };
     let mut image = sized(width as usize, height as usize, channels, data)?;
-    (image.wrap, image.depth) = (wrap, depth);
+    (image.wrap, image.depth, image.shadow) = (wrap, depth, shadow);
     Ok(image)
 }
 
@@ -207,6 +227,7 @@ fn sized(width: usize, height: usize, channels: usize, data: Vec<f32>) -> Result
         data,
         depth: Depth::Float,
         wrap: None,
+        shadow: None,
     })
 }
 

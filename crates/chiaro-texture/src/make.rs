@@ -18,6 +18,11 @@ use crate::mip::Wrap;
 const TEXTURE_FORMAT: u16 = 33302;
 pub(crate) const WRAP_MODES: u16 = 33303;
 
+/// The Pixar TIFF tags of a shadow map's matrices from world space to its screen and to
+/// its camera.
+pub const WORLD_TO_SCREEN: u16 = 33305;
+pub const WORLD_TO_CAMERA: u16 = 33306;
+
 /// Writes `image` to `to` as a texture that wraps as `wrap` says. Grey with alpha is
 /// refused: the `tiff` crate reads no TIFF of two channels back.
 pub fn make_texture(image: &Image, wrap: [Wrap; 2], to: &Path) -> Result<(), String> {

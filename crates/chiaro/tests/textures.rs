@@ -200,3 +200,47 @@ fn a_latlong_map_is_read_where_the_spec_places_each_direction() {
     assert!(checked > 2000, "{checked}");
     assert!(out.join("forest.tif").is_file());
 }
+
+/// A shadow map rendered by one frame of a file and read by the next
+/// (`testsuite/textures/shadow`): a spotlight 5 above the floor pointing down, a square
+/// 1 across 2.5 above it in the map only. The floor, seen from above over [-2, 2] each
+/// way, is black where the square's shadow falls ([-1, 1] each way: the light through the
+/// square's edges) and elsewhere lit as shadowspot and matte light it, `3125 / d⁵` at
+/// distance `d` from the light, with no speckle of self-shadowing; with `"blur"` the edge
+/// spreads and the middle stays black.
+#[test]
+fn a_shadow_map_shadows_the_floor_where_the_geometry_puts_the_shadow() {
+    let (out, clean, stderr) = render("shadow", "shadow");
+    assert!(clean && stderr.is_empty(), "{stderr}");
+    let place = |i: usize| -2.0 + 4.0 * (i as f32 + 0.5) / 64.0;
+    let mut edge = [0, 0];
+    // Where each is black, and lit in full: the blur of "blur" 0.05 (of the map's width,
+    // 5.8 at the floor) reaches 0.15 either side of the edge.
+    let pictures = [("hard.tif", 0.85, 1.2), ("soft.tif", 0.7, 1.4)];
+    for (k, (picture, dark_within, lit_past)) in pictures.iter().enumerate() {
+        let p = read_float_tiff(&out.join(picture));
+        for y in 0..64 {
+            for x in 0..64 {
+                let (wx, wz) = (place(x), place(y));
+                let got = p.px[y * 64 + x][0];
+                let far = wx.abs().max(wz.abs());
+                if far < *dark_within {
+                    assert!(got == 0.0, "{picture} ({x}, {y}): {got} in the shadow");
+                } else if far > *lit_past {
+                    let d = (wx * wx + wz * wz + 25.0).sqrt();
+                    let lit = 3125.0 / d.powi(5);
+                    assert!(
+                        (got - lit).abs() < 0.01 * lit,
+                        "{picture} ({x}, {y}): {got}, not {lit}"
+                    );
+                } else if got > 0.05 && got < 0.6 {
+                    edge[k] += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        edge[1] > edge[0] + 20,
+        "half-lit pixels, hard and soft: {edge:?}"
+    );
+}
