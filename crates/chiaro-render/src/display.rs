@@ -189,6 +189,9 @@ fn write_channels(
         notes.push(format!("made the folder {}", folder.display()));
     }
     let result = match format {
+        // A depth picture carries its camera's matrices, so `MakeShadow` can make a
+        // shadow map of it.
+        Format::Tiff if chans == [4] => write_tiff(&temporary, film, q, chans, views),
         Format::Tiff => write_tiff(&temporary, film, q, chans, None),
         Format::Shadow => write_tiff(&temporary, film, &FLOATS, &[4], views),
         Format::Png => {

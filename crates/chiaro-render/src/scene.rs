@@ -434,7 +434,6 @@ const NOT_RENDERED: &[Request] = &[
     Request::Deformation,
     Request::MakeBump,
     Request::MakeCubeFaceEnvironment,
-    Request::MakeShadow,
     Request::SolidBegin,
 ];
 
@@ -564,6 +563,17 @@ impl CallSink for Renderer {
                     made,
                     names,
                     filter,
+                    call.params,
+                    &self.options.texture_path,
+                );
+            }
+            Request::MakeShadow => {
+                let names = [text(&a[0]), text(&a[1])];
+                self.textures.make(
+                    ctx,
+                    crate::textures::Made::Shadow,
+                    names,
+                    "box",
                     call.params,
                     &self.options.texture_path,
                 );

@@ -36,11 +36,12 @@ use chiaro_vm::{Answer, Grid, Plane, RendererCall, Src};
 
 use crate::calls::{optional, visited};
 
-/// What a `Make...` request makes: a texture of the given wrap modes, or a lat-long
-/// environment map.
+/// What a `Make...` request makes: a texture of the given wrap modes, a lat-long
+/// environment map, or a shadow map of a depth picture.
 pub(crate) enum Made<'a> {
     Texture([&'a str; 2]),
     LatLong,
+    Shadow,
 }
 
 /// The textures of the world being rendered, the folder textures are made in, the scenes'
@@ -507,11 +508,12 @@ impl Texturing {
         all.join(", ")
     }
 
-    /// `MakeTexture picture texture swrap twrap filter swidth twidth` and
-    /// `MakeLatLongEnvironment picture texture filter swidth twidth`: the picture (found as
-    /// a texture is) written as what `made` says into the output folder. The MIP levels are
-    /// made when the texture is read, of 2 × 2 means whatever the filter: a filter other
-    /// than a box is said to be passed over.
+    /// `MakeTexture picture texture swrap twrap filter swidth twidth`,
+    /// `MakeLatLongEnvironment picture texture filter swidth twidth` and `MakeShadow
+    /// picture texture` (a depth picture of Chiaro's, which carries its camera's matrices):
+    /// the picture (found as a texture is) written as what `made` says into the output
+    /// folder. The MIP levels are made when the texture is read, of 2 × 2 means whatever
+    /// the filter: a filter other than a box is said to be passed over.
     pub(crate) fn make(
         &mut self,
         ctx: &mut Ctx<'_>,
@@ -524,6 +526,7 @@ impl Texturing {
         let request = match made {
             Made::Texture(_) => "MakeTexture",
             Made::LatLong => "MakeLatLongEnvironment",
+            Made::Shadow => "MakeShadow",
         };
         let wrap = match made {
             Made::Texture(modes) => Some(modes.map(|name| {
@@ -535,7 +538,7 @@ impl Texturing {
                     Wrap::Black
                 })
             })),
-            Made::LatLong => None,
+            Made::LatLong | Made::Shadow => None,
         };
         if filter != "box" {
             ctx.warning(
@@ -563,9 +566,10 @@ impl Texturing {
             return;
         };
         let to = self.made.join(texture);
-        let written = chiaro_texture::read(&from).and_then(|image| match wrap {
-            Some(wrap) => chiaro_texture::make_texture(&image, wrap, &to),
-            None => chiaro_texture::make_latlong(&image, &to),
+        let written = chiaro_texture::read(&from).and_then(|image| match (&made, wrap) {
+            (Made::Texture(_), Some(wrap)) => chiaro_texture::make_texture(&image, wrap, &to),
+            (Made::Shadow, _) => chiaro_texture::make_shadow(&image, &to),
+            _ => chiaro_texture::make_latlong(&image, &to),
         });
         match written {
             Ok(()) => {

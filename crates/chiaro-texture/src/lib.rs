@@ -21,6 +21,6 @@ mod shadow;
 pub use cache::{Files, Textures};
 pub use decode::{read, Depth, Image};
 pub use lookup::{Filter, Footprint, Lookup};
-pub use make::{make_latlong, make_texture, WORLD_TO_CAMERA, WORLD_TO_SCREEN};
+pub use make::{make_latlong, make_shadow, make_texture, WORLD_TO_CAMERA, WORLD_TO_SCREEN};
 pub use mip::{MipMap, Wrap};
 pub use shadow::{Matrix, ShadowMap};

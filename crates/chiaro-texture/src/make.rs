@@ -13,6 +13,7 @@ use tiff::tags::Tag;
 
 use crate::decode::{Depth, Image};
 use crate::mip::Wrap;
+use crate::shadow::Matrix;
 
 /// The Pixar TIFF tags of a texture's kind and wrap modes.
 const TEXTURE_FORMAT: u16 = 33302;
@@ -40,6 +41,24 @@ pub fn make_latlong(image: &Image, to: &Path) -> Result<(), String> {
     )
 }
 
+/// Writes the depth `image` holds (its first channel), with the camera matrices it carries
+/// (a depth picture of Chiaro's, `Display "z"`), to `to` as a shadow map (`MakeShadow`).
+pub fn make_shadow(image: &Image, to: &Path) -> Result<(), String> {
+    let Some(views) = &image.shadow else {
+        return Err(
+            "it carries no camera matrices (a depth picture Chiaro wrote has them)".to_owned(),
+        );
+    };
+    let depth: Vec<f32> = image
+        .data
+        .iter()
+        .step_by(image.channels.max(1))
+        .copied()
+        .collect();
+    let (w, h) = (image.width as u32, image.height as u32);
+    write::<colortype::Gray32Float>(to, w, h, ["Shadow", "clamp,clamp"], Some(views), &depth)
+}
+
 /// A texture file of the kind `format` names (the Pixar tag's words).
 fn make(image: &Image, wrap: [Wrap; 2], format: &str, to: &Path) -> Result<(), String> {
     let (w, h) = (image.width as u32, image.height as u32);
@@ -57,28 +76,29 @@ fn make(image: &Image, wrap: [Wrap; 2], format: &str, to: &Path) -> Result<(), S
             .collect()
     };
     match (image.channels, image.depth) {
-        (1, Depth::Byte) => write::<colortype::Gray8>(to, w, h, tags, &bytes()),
-        (3, Depth::Byte) => write::<colortype::RGB8>(to, w, h, tags, &bytes()),
-        (4, Depth::Byte) => write::<colortype::RGBA8>(to, w, h, tags, &bytes()),
-        (1, Depth::Word) => write::<colortype::Gray16>(to, w, h, tags, &words()),
-        (3, Depth::Word) => write::<colortype::RGB16>(to, w, h, tags, &words()),
-        (4, Depth::Word) => write::<colortype::RGBA16>(to, w, h, tags, &words()),
-        (1, Depth::Float) => write::<colortype::Gray32Float>(to, w, h, tags, data),
-        (3, Depth::Float) => write::<colortype::RGB32Float>(to, w, h, tags, data),
-        (4, Depth::Float) => write::<colortype::RGBA32Float>(to, w, h, tags, data),
+        (1, Depth::Byte) => write::<colortype::Gray8>(to, w, h, tags, None, &bytes()),
+        (3, Depth::Byte) => write::<colortype::RGB8>(to, w, h, tags, None, &bytes()),
+        (4, Depth::Byte) => write::<colortype::RGBA8>(to, w, h, tags, None, &bytes()),
+        (1, Depth::Word) => write::<colortype::Gray16>(to, w, h, tags, None, &words()),
+        (3, Depth::Word) => write::<colortype::RGB16>(to, w, h, tags, None, &words()),
+        (4, Depth::Word) => write::<colortype::RGBA16>(to, w, h, tags, None, &words()),
+        (1, Depth::Float) => write::<colortype::Gray32Float>(to, w, h, tags, None, data),
+        (3, Depth::Float) => write::<colortype::RGB32Float>(to, w, h, tags, None, data),
+        (4, Depth::Float) => write::<colortype::RGBA32Float>(to, w, h, tags, None, data),
         (n, _) => Err(format!(
             "a picture of {n} channels is not made into a texture yet (1, 3 or 4)"
         )),
     }
 }
 
-/// A file at `to` of one image of colour type `C`, with the texture's tags: its kind and
-/// wrap modes.
+/// A file at `to` of one image of colour type `C`, with the texture's tags: its kind, wrap
+/// modes and, for a shadow map, its views' matrices.
 fn write<C: ColorType>(
     to: &Path,
     w: u32,
     h: u32,
     [format, modes]: [&str; 2],
+    views: Option<&[Matrix; 2]>,
     data: &[C::Inner],
 ) -> Result<(), String>
 where
@@ -92,6 +112,12 @@ where
             .encoder()
             .write_tag(Tag::Unknown(TEXTURE_FORMAT), format)?;
         image.encoder().write_tag(Tag::Unknown(WRAP_MODES), modes)?;
+        if let Some([camera, screen]) = views {
+            for (tag, m) in [(WORLD_TO_CAMERA, camera), (WORLD_TO_SCREEN, screen)] {
+                let values: Vec<f32> = m.iter().flatten().copied().collect();
+                image.encoder().write_tag(Tag::Unknown(tag), &values[..])?;
+            }
+        }
         image.write_data(data)
     })();
     written.map_err(|e: tiff::TiffError| e.to_string())
