@@ -244,3 +244,54 @@ fn a_shadow_map_shadows_the_floor_where_the_geometry_puts_the_shadow() {
         "half-lit pixels, hard and soft: {edge:?}"
     );
 }
+
+/// Someone else's shadow pass (`shared/scenes/rib-corpus`, `yingzm__rayer`'s chapter on
+/// shadows: a `"file" "z"` picture from the light, `MakeShadow`, then `shadowspot`
+/// reading the map): under the sphere the floor is lit by the ambient light alone (0.1 of
+/// its green), in the ring of the spot's cone around the shadow by the spot too. Skipped,
+/// saying so, where the corpus is not beside the project.
+#[test]
+fn a_corpus_shadow_pass_makes_a_map_and_its_picture_shadows_with_it() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/scenes/rib-corpus/yingzm__rayer/bin/rib/erf/14.shadow");
+    if !dir.is_dir() {
+        eprintln!("skipped: no shared/scenes/rib-corpus beside the project");
+        return;
+    }
+    let out = fresh("corpus-shadow");
+    for rib in ["makeshadow.rib", "withshadow.rib"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
+            .args(["render", "-o"])
+            .arg(&out)
+            .arg(dir.join(rib))
+            .output()
+            .expect("chiaro runs");
+        assert!(
+            o.status.success(),
+            "{rib}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let file = std::fs::File::open(out.join("withshadow.tiff")).unwrap();
+    let mut d = tiff::decoder::Decoder::new(file).unwrap();
+    let (w, _) = d.dimensions().unwrap();
+    let tiff::decoder::DecodingResult::U8(data) = d.read_image().unwrap() else {
+        panic!("withshadow.tiff is not 8-bit");
+    };
+    // The mean green of a box of the 640 × 480 picture.
+    let green = |x0: usize, y0: usize, x1: usize, y1: usize| {
+        let values: Vec<f32> = (y0..y1)
+            .flat_map(|y| (x0..x1).map(move |x| (y * w as usize + x) * 3 + 1))
+            .map(|i| f32::from(data[i]) / 255.0)
+            .collect();
+        values.iter().sum::<f32>() / values.len() as f32
+    };
+    let shadowed = green(300, 440, 340, 450);
+    assert!(
+        (shadowed - 0.1).abs() < 0.005,
+        "under the sphere: {shadowed}"
+    );
+    for ring in [green(60, 425, 80, 435), green(560, 425, 580, 435)] {
+        assert!(ring > 0.15, "in the cone beside the shadow: {ring}");
+    }
+}
