@@ -21,9 +21,9 @@
 //! which a frame displaying `"shadow"` writes) over where the grid's differences of `P` fall
 //! in the map.
 //!
-//! `MakeTexture` and `MakeLatLongEnvironment` write their maps into the output folder, as
-//! displays are written, where lookups then find them (after the working folder, before
-//! the search path).
+//! `MakeTexture`, `MakeLatLongEnvironment` and `MakeShadow` write their maps into the
+//! output folder, as displays are written, where lookups then find them (after the working
+//! folder, before the search path).
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -83,7 +83,8 @@ impl Texturing {
     }
 
     /// The file a texture's name means: the name itself where it is a path that exists,
-    /// else the first folder of `path` (the search path) or of the scenes' that holds it.
+    /// else the first of the output folder, the folders of `path` (the search path) and
+    /// the scenes' folders that holds it.
     fn find(&self, name: &str, path: &[String]) -> Option<PathBuf> {
         let mut found = self.found.lock().unwrap_or_else(PoisonError::into_inner);
         found
@@ -112,7 +113,16 @@ impl Texturing {
             call.said.push(
                 "texture() without `s` and `t` here reads nothing: the result is 0".to_owned(),
             );
-            return false;
+            let (n, lanes) = (call.grid.len(), visited(call.lanes));
+            if let Some((layout, out)) = call.result.as_mut() {
+                let plane = layout.plane(n);
+                for values in out.chunks_exact_mut(plane) {
+                    for &lane in &lanes {
+                        values[lane] = 0.0;
+                    }
+                }
+            }
+            return true;
         };
         let grid = call.grid;
         self.look_up(call, path, count, [Wrap::Periodic; 2], |i| {
