@@ -1,14 +1,18 @@
-//! Textures for `texture()`: an image file read once a frame (`Textures`), made into a
-//! MIP pyramid in memory (`MipMap`), and looked up filtered over the footprint a shading
-//! point covers in the texture (`MipMap::filtered`): trilinear probes spread along the
-//! footprint's longer axis, so a surface seen at a grazing angle is blurred along the
-//! direction it recedes in and kept sharp across it.
+//! Textures for `texture()`, `environment()` and `shadow()`: an image file read once a
+//! world (`Files`), made into what is looked up in it, and looked up filtered over the
+//! footprint a shading point covers there. A texture is a MIP pyramid in memory
+//! (`MipMap`) read by trilinear probes spread along the footprint's longer axis
+//! (`MipMap::filtered`), so a surface seen at a grazing angle is blurred along the
+//! direction it recedes in and kept sharp across it; an environment map is such a texture
+//! laid out by latitude and longitude (`latlong`); a shadow map is a depth picture with its
+//! camera's matrices, read by percentage-closer filtering (`ShadowMap`). `make` writes the
+//! maps `MakeTexture`, `MakeLatLongEnvironment` and `MakeShadow` ask for.
 //!
 //! The crate knows nothing of shading, grids or files' places: the renderer finds the file,
-//! works out the footprint from the grid's derivatives of `s` and `t`, and hands both here.
-//! What it does not do yet: tiles and a cache bounded in memory (a texture is held whole,
-//! every level, for the frame), and files' own MIP levels (a `.tx` file's finest level is
-//! read and the others built again).
+//! works out the footprint from the grid's derivatives, and hands both here. What it does
+//! not do yet: tiles and a cache bounded in memory (a texture is held whole, every level,
+//! as floats, for the world), files' own MIP levels (a `.tx` file's finest level is read
+//! and the others built again), cube-face environment maps and deep shadows.
 
 mod cache;
 mod decode;
