@@ -310,7 +310,6 @@ impl Renderer {
         // The film takes the rendered pixels over rather than being made empty first: an
         // HD frame's colours alone are 44 MB.
         let rendered = self.render_world(ctx, &options, &mut stats);
-        self.textures.forget();
         let mut film = match rendered {
             Some(pixels) => Film {
                 pixels: pixels.rgba,
@@ -368,6 +367,9 @@ impl Renderer {
         self.state.world_end();
         self.objects.world_end();
         self.camera = None;
+        // The world's textures (its imager's too) are let go: the next world reads them
+        // again, as a pass between may have remade them.
+        self.textures.forget();
     }
 
     fn display(&mut self, name: &str, driver: &str, mode: &str, params: &ParamList) {

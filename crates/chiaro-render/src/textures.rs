@@ -582,9 +582,8 @@ impl Texturing {
             _ => chiaro_texture::make_latlong(&image, &to),
         });
         match written {
-            Ok(()) => {
-                self.found = Mutex::default();
-            }
+            // What was read of a file of the same name is let go, and where names led.
+            Ok(()) => self.forget(),
             Err(why) => ctx.error(
                 "REN0070",
                 format!(
