@@ -243,6 +243,26 @@ fn a_shadow_map_shadows_the_floor_where_the_geometry_puts_the_shadow() {
         edge[1] > edge[0] + 20,
         "half-lit pixels, hard and soft: {edge:?}"
     );
+    // made.tif: the map `MakeShadow` made of a depth picture from the light reads as the
+    // shadow display's.
+    let read = |name: &str| std::fs::read(out.join(name)).unwrap();
+    assert!(
+        read("made.tif") == read("hard.tif"),
+        "made.tif is not hard.tif"
+    );
+    // lit.tif: the map rendered again without the square is read again: lit everywhere.
+    let p = read_float_tiff(&out.join("lit.tif"));
+    for y in 0..64 {
+        for x in 0..64 {
+            let (wx, wz) = (place(x), place(y));
+            let lit = 3125.0 / (wx * wx + wz * wz + 25.0).sqrt().powi(5);
+            let got = p.px[y * 64 + x][0];
+            assert!(
+                (got - lit).abs() < 0.01 * lit,
+                "lit.tif ({x}, {y}): {got}, not {lit}"
+            );
+        }
+    }
 }
 
 /// Someone else's shadow pass (`shared/scenes/rib-corpus`, `yingzm__rayer`'s chapter on
