@@ -27,11 +27,13 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, PoisonError};
+use std::sync::{Arc, Mutex, PoisonError};
 
 use chiaro_math::{Matrix4, Point3};
 use chiaro_ri::{Ctx, ParamList};
-use chiaro_texture::{latlong, Files, Filter, Footprint, Lookup, ShadowMap, Textures, Wrap};
+use chiaro_texture::{
+    latlong, Files, Filter, Footprint, Image, Lookup, MipMap, ShadowMap, Textures, Wrap,
+};
 use chiaro_vm::{Answer, Grid, Plane, RendererCall, Src};
 
 use crate::calls::{optional, visited};
@@ -106,6 +108,37 @@ impl Texturing {
             .find(|p| p.exists())
     }
 
+    /// What the file `name` means was made into by `make` (cached in `files`), for a call
+    /// of `call.function`; where it is not found or cannot be read, that is said once for
+    /// the call with what it gives `instead`, and `None`.
+    fn open<T>(
+        &self,
+        call: &mut RendererCall<'_>,
+        files: &Files<T>,
+        name: &str,
+        path: &[String],
+        make: impl FnOnce(Image) -> Result<T, String>,
+        instead: &str,
+    ) -> Option<Arc<Result<T, String>>> {
+        let function = call.function;
+        let Some(file) = self.find(name, path) else {
+            call.said.push(format!(
+                "{function}() finds no \"{name}\" (looked in {}): {instead}",
+                self.places(path)
+            ));
+            return None;
+        };
+        let loaded = files.get_made(&file, make);
+        if let Err(why) = loaded.as_ref() {
+            call.said.push(format!(
+                "{function}() cannot read \"{}\" ({why}): {instead}",
+                file.display()
+            ));
+            return None;
+        }
+        Some(loaded)
+    }
+
     /// Answers `texture(name[channel], ...)` into the call's result (float or colour):
     /// zero where the file cannot be found or read, said once with the reason.
     pub(crate) fn texture(&self, call: &mut RendererCall<'_>, path: &[String]) -> bool {
@@ -113,15 +146,7 @@ impl Texturing {
             call.said.push(
                 "texture() without `s` and `t` here reads nothing: the result is 0".to_owned(),
             );
-            let (n, lanes) = (call.grid.len(), visited(call.lanes));
-            if let Some((layout, out)) = call.result.as_mut() {
-                let plane = layout.plane(n);
-                for values in out.chunks_exact_mut(plane) {
-                    for &lane in &lanes {
-                        values[lane] = 0.0;
-                    }
-                }
-            }
+            zero(call);
             return true;
         };
         let grid = call.grid;
@@ -168,38 +193,23 @@ impl Texturing {
         let Some(Some(name)) = call.strings.first().cloned() else {
             return false;
         };
-        let function = call.function;
         let n = call.grid.len();
         let lanes = visited(call.lanes);
         let first = call.channels.first().copied().unwrap_or(0) as usize;
         let (lookup, per_point) = options(call, count, first);
+        zero(call);
+        let make = |image| Ok(MipMap::wrapping(image, wrap));
+        let Some(loaded) = self.open(call, &self.files, &name, path, make, "the result is 0")
+        else {
+            return true;
+        };
+        let Ok(map) = loaded.as_ref() else {
+            return true;
+        };
         let Some((layout, out)) = call.result.as_mut() else {
             return true;
         };
         let (plane, comps) = (layout.plane(n), layout.comps.min(3));
-        for values in out.chunks_exact_mut(plane).take(comps) {
-            for &lane in &lanes {
-                values[lane] = 0.0;
-            }
-        }
-        let Some(file) = self.find(&name, path) else {
-            call.said.push(format!(
-                "{function}() finds no \"{name}\" (looked in {}): the result is 0",
-                self.places(path)
-            ));
-            return true;
-        };
-        let loaded = self.files.get(&file, wrap);
-        let map = match loaded.as_ref() {
-            Ok(map) => map,
-            Err(why) => {
-                call.said.push(format!(
-                    "{function}() cannot read \"{}\" ({why}): the result is 0",
-                    file.display()
-                ));
-                return true;
-            }
-        };
         let mut texel = [0.0f32; 3];
         for &lane in &lanes {
             let Some((st, footprint)) = at(lane) else {
@@ -278,29 +288,17 @@ impl Texturing {
                 )),
             }
         }
+        zero(call);
+        let instead = "nothing is shadowed";
+        let Some(loaded) = self.open(call, &self.shadows, &name, path, ShadowMap::new, instead)
+        else {
+            return true;
+        };
+        let Ok(map) = loaded.as_ref() else {
+            return true;
+        };
         let Some((_, out)) = call.result.as_mut() else {
             return true;
-        };
-        for &lane in &lanes {
-            out[lane] = 0.0;
-        }
-        let Some(file) = self.find(&name, path) else {
-            call.said.push(format!(
-                "shadow() finds no \"{name}\" (looked in {}): nothing is shadowed",
-                self.places(path)
-            ));
-            return true;
-        };
-        let loaded = self.shadows.get_made(&file, ShadowMap::new);
-        let map = match loaded.as_ref() {
-            Ok(map) => map,
-            Err(why) => {
-                call.said.push(format!(
-                    "shadow() cannot read \"{}\" ({why}): nothing is shadowed",
-                    file.display()
-                ));
-                return true;
-            }
         };
         let world = |p: [f32; 3]| {
             let q = to_world.transform_point(Point3::new(p[0], p[1], p[2]));
@@ -403,6 +401,19 @@ impl<'a> Coordinates<'a> {
                 let corner = |k: usize| [c[2 * k].at(0, i), c[2 * k + 1].at(0, i)];
                 let (footprint, centre) = Footprint::corners(std::array::from_fn(corner));
                 (centre, footprint)
+            }
+        }
+    }
+}
+
+/// Zero at every point the call visits, in every component of its result: what a lookup
+/// gives where it reads nothing.
+fn zero(call: &mut RendererCall<'_>) {
+    let (n, lanes) = (call.grid.len(), visited(call.lanes));
+    if let Some((layout, out)) = call.result.as_mut() {
+        for values in out.chunks_exact_mut(layout.plane(n)) {
+            for &lane in &lanes {
+                values[lane] = 0.0;
             }
         }
     }

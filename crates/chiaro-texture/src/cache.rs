@@ -51,10 +51,7 @@ impl Textures {
     /// The texture of the file at `path` (read the first time), wrapping as the file says
     /// or, where it says nothing, as `wrap`.
     pub fn get(&self, path: &Path, wrap: [Wrap; 2]) -> Loaded<MipMap> {
-        self.get_made(path, |image| {
-            let wrap = image.wrap.unwrap_or(wrap);
-            Ok(MipMap::new(image, wrap))
-        })
+        self.get_made(path, |image| Ok(MipMap::wrapping(image, wrap)))
     }
 }
 

@@ -39,6 +39,19 @@ pub enum Depth {
 }
 
 impl Image {
+    /// An image of floats that says nothing of its wrap modes or views.
+    pub fn new(width: usize, height: usize, channels: usize, data: Vec<f32>) -> Image {
+        Image {
+            width,
+            height,
+            channels,
+            data,
+            depth: Depth::Float,
+            wrap: None,
+            shadow: None,
+        }
+    }
+
     /// An image of the given size whose texel `(x, y)` holds `f(x, y)`.
     pub fn from_fn(
         width: usize,
@@ -53,15 +66,7 @@ impl Image {
                 data.extend((0..channels).map(|c| texel.get(c).copied().unwrap_or(0.0)));
             }
         }
-        Image {
-            width,
-            height,
-            channels,
-            data,
-            depth: Depth::Float,
-            wrap: None,
-            shadow: None,
-        }
+        Image::new(width, height, channels, data)
     }
 }
 
@@ -220,15 +225,7 @@ fn sized(width: usize, height: usize, channels: usize, data: Vec<f32>) -> Result
             width * height * channels
         ));
     }
-    Ok(Image {
-        width,
-        height,
-        channels,
-        data,
-        depth: Depth::Float,
-        wrap: None,
-        shadow: None,
-    })
+    Ok(Image::new(width, height, channels, data))
 }
 
 #[cfg(test)]

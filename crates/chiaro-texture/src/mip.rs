@@ -83,6 +83,13 @@ impl MipMap {
         }
     }
 
+    /// The pyramid of an image, wrapping as its file says or, where it says nothing, as
+    /// `wrap`.
+    pub fn wrapping(image: Image, wrap: [Wrap; 2]) -> MipMap {
+        let wrap = image.wrap.unwrap_or(wrap);
+        MipMap::new(image, wrap)
+    }
+
     pub fn channels(&self) -> usize {
         self.channels
     }
