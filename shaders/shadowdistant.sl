@@ -5,8 +5,9 @@ shadowdistant(float intensity = 1; color lightcolor = 1;
               string shadowname = ""; float samples = 16; float width = 1; float blur = 0)
 {
     solar(to - from, 0.0) {
-        Cl = intensity * lightcolor;
+        color inshadow = 0;
         if (shadowname != "")
-            Cl *= 1 - shadow(shadowname, Ps, "samples", samples, "width", width, "blur", blur);
+            inshadow = shadow(shadowname, Ps, "samples", samples, "width", width, "blur", blur);
+        Cl = intensity * lightcolor * (1 - inshadow);
     }
 }

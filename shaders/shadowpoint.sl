@@ -15,8 +15,9 @@ shadowpoint(float intensity = 1; color lightcolor = 1; point from = point "shade
             map = ycomp(Lw) > 0 ? sfpy : sfny;
         else
             map = zcomp(Lw) > 0 ? sfpz : sfnz;
-        Cl = intensity * lightcolor / (L . L);
+        color inshadow = 0;
         if (map != "")
-            Cl *= 1 - shadow(map, Ps, "samples", samples, "width", width, "blur", blur);
+            inshadow = shadow(map, Ps, "samples", samples, "width", width, "blur", blur);
+        Cl = intensity * lightcolor * (1 - inshadow) / (L . L);
     }
 }

@@ -11,14 +11,16 @@ shadowspot(float intensity = 1; color lightcolor = 1;
         float cosangle = (L . A) / length(L);
         float atten = pow(cosangle, beamdistribution) / (L . L);
         atten *= smoothstep(cos(coneangle), cos(coneangle - conedeltaangle), cosangle);
+        /* A colour: what coloured glass lets through, in a deep shadow map. */
+        color inshadow = 0;
         if (shadowname != "") {
             if (bias >= 0)
-                atten *= 1 - shadow(shadowname, Ps, "samples", samples, "width", width,
-                                    "blur", blur, "bias", bias);
+                inshadow = shadow(shadowname, Ps, "samples", samples, "width", width,
+                                  "blur", blur, "bias", bias);
             else
-                atten *= 1 - shadow(shadowname, Ps, "samples", samples, "width", width,
-                                    "blur", blur);
+                inshadow = shadow(shadowname, Ps, "samples", samples, "width", width,
+                                  "blur", blur);
         }
-        Cl = atten * intensity * lightcolor;
+        Cl = atten * (1 - inshadow) * intensity * lightcolor;
     }
 }

@@ -16,6 +16,8 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 use rayon::prelude::*;
 
+use chiaro_texture::deep::Knot;
+
 use crate::aov::Channel;
 use crate::filter::Filter;
 use crate::jobs::Jobs;
@@ -35,6 +37,9 @@ pub struct Frame {
     pub channels: usize,
     /// Whether a display asks for depth.
     pub depth: bool,
+    /// Whether a display is a deep shadow map, and the error its texels' functions are
+    /// compressed within (`Option "limits" "deepshadowerror"`).
+    pub deep: Option<f32>,
     /// The pixels rendered, `[x0, y0, x1, y1)` (`CropWindow`; the whole image by default).
     pub crop: [usize; 4],
 }
@@ -47,6 +52,8 @@ pub struct Pixels {
     pub extra: Vec<f32>,
     /// The nearest opaque depth among each pixel's samples (`f32::MAX` where none is).
     pub depth: Option<Vec<f32>>,
+    /// The light each pixel lets through as a function of depth, for a deep shadow map.
+    pub deep: Option<Vec<Vec<Knot>>>,
     /// What the extra floats are.
     pub channels: Vec<Channel>,
 }
@@ -56,6 +63,7 @@ struct Block {
     rgba: Vec<f32>,
     extra: Vec<f32>,
     depth: Vec<f32>,
+    deep: Vec<Vec<Knot>>,
 }
 
 /// The nearest opaque depth among each pixel's own samples.
@@ -67,6 +75,43 @@ fn depths(samples: &Samples, [x0, y0, width, height]: [usize; 4]) -> Vec<f32> {
                 .map(|k| samples.nearest(samples.index(x as isize, y as isize, k)))
                 .fold(f32::INFINITY, f32::min);
             out.push(if z.is_finite() { z } else { f32::MAX });
+        }
+    }
+    out
+}
+
+/// The light each of the pixels lets through as a function of depth, from its own
+/// samples, weighed alike (as a depth map is made of them, unfiltered): each sample's
+/// surfaces in front of its nearest opaque one, and that one, stop what still comes
+/// through to them as their opacity says.
+fn deep_texels(
+    samples: &Samples,
+    [x0, y0, width, height]: [usize; 4],
+    error: f32,
+) -> Vec<Vec<Knot>> {
+    let weight = 1.0 / samples.per_pixel() as f32;
+    let mut drops: Vec<(f32, [f32; 3])> = Vec::new();
+    let mut out = Vec::with_capacity(width * height);
+    for y in y0..y0 + height {
+        for x in x0..x0 + width {
+            drops.clear();
+            for k in 0..samples.per_pixel() {
+                let cell = samples.index(x as isize, y as isize, k);
+                let mut through = [weight; 3];
+                for f in samples.layers(cell) {
+                    let stop: [f32; 3] =
+                        std::array::from_fn(|c| through[c] * f.opacity[c].clamp(0.0, 1.0));
+                    drops.push((f.z, stop));
+                    for (t, s) in through.iter_mut().zip(stop) {
+                        *t -= s;
+                    }
+                }
+                let z = samples.nearest(cell);
+                if z.is_finite() {
+                    drops.push((z, through));
+                }
+            }
+            out.push(chiaro_texture::deep::texel(&mut drops, error));
         }
     }
     out
@@ -232,9 +277,10 @@ pub fn each_bucket(
         rgba: vec![[0.0; 4]; cw * chh],
         extra: vec![0.0; cw * chh * ch],
         depth: frame.depth.then(|| vec![f32::MAX; cw * chh]),
+        deep: frame.deep.map(|_| vec![Vec::new(); cw * chh]),
         channels: Vec::new(),
     });
-    let put = |b: usize, block: Block| {
+    let put = |b: usize, mut block: Block| {
         let (bx, by) = (b % nbx * size, b / nbx * size);
         let bw = size.min(cw - bx);
         let mut pixels = pixels.lock().unwrap_or_else(PoisonError::into_inner);
@@ -247,6 +293,9 @@ pub fn each_bucket(
             }
             if let Some(depth) = &mut pixels.depth {
                 depth[at] = block.depth[k];
+            }
+            if let Some(deep) = &mut pixels.deep {
+                deep[at] = std::mem::take(&mut block.deep[k]);
             }
         }
     };
@@ -300,6 +349,10 @@ pub fn each_bucket(
                     depths(samples, rect)
                 } else {
                     Vec::new()
+                },
+                deep: match frame.deep {
+                    Some(error) => deep_texels(samples, rect, error),
+                    None => Vec::new(),
                 },
             };
             if let Some(tell) = progress {

@@ -38,6 +38,12 @@ enum Format {
     Shadow,
 }
 
+/// Whether a display driver writes a deep shadow map: PRMan's `"deepshad"` and
+/// 3Delight's `"dsm"`, whatever their mode (`"deepopacity"`, `"rgbaz"`...).
+pub fn is_deep(driver: &str) -> bool {
+    matches!(driver.to_ascii_lowercase().as_str(), "deepshad" | "dsm")
+}
+
 /// The drivers that show a picture on screen in other renderers.
 const VIEWERS: &[&str] = &[
     "framebuffer",
@@ -85,6 +91,9 @@ pub fn write(
     dir: &Path,
     views: Option<&[chiaro_texture::Matrix; 2]>,
 ) -> Result<Vec<Written>, String> {
+    if is_deep(&display.driver) {
+        return write_deep(display, film, dir, views).map(|w| vec![w]);
+    }
     let (chans, colour) = channels(&display.mode, film);
     let q = display
         .quantize
@@ -112,6 +121,39 @@ pub fn write(
         return Ok(written);
     }
     Ok(vec![write_channels(display, film, &q, &chans, dir, views)?])
+}
+
+/// Writes the film's deep texels as a deep shadow map (`chiaro_texture::deep`) with the
+/// camera's `views`.
+fn write_deep(
+    display: &Display,
+    film: &Film,
+    dir: &Path,
+    views: Option<&[chiaro_texture::Matrix; 2]>,
+) -> Result<Written, String> {
+    let path = dir.join(&display.name);
+    let views = views.ok_or_else(|| {
+        format!(
+            "cannot write {}: a deep shadow map needs the frame's camera",
+            path.display()
+        )
+    })?;
+    let empty = vec![Vec::new(); film.width * film.height];
+    let texels = film.deep.as_ref().unwrap_or(&empty);
+    let texels = chiaro_texture::deep::DeepTexels::new(film.width, film.height, texels);
+    let temporary = path.with_extension("chiaro-partial");
+    let result = chiaro_texture::deep::write_deep(&temporary, &texels, views)
+        .and_then(|()| std::fs::rename(&temporary, &path).map_err(|e| e.to_string()));
+    match result {
+        Ok(()) => Ok(Written {
+            path,
+            notes: Vec::new(),
+        }),
+        Err(e) => {
+            let _ = std::fs::remove_file(&temporary);
+            Err(format!("cannot write {}: {e}", path.display()))
+        }
+    }
 }
 
 /// Writes the film channels `chans` of `film` as the display says; a `"shadow"` display

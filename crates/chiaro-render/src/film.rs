@@ -23,6 +23,9 @@ pub struct Film {
     pub channels: Vec<Channel>,
     /// The nearest opaque depth at each pixel, where a display asks for it.
     pub depth: Option<Vec<f32>>,
+    /// The light each pixel lets through as a function of depth, where a deep shadow map
+    /// is displayed.
+    pub deep: Option<Vec<Vec<chiaro_texture::deep::Knot>>>,
 }
 
 impl Film {
@@ -36,6 +39,7 @@ impl Film {
             extra: Vec::new(),
             channels: Vec::new(),
             depth: None,
+            deep: None,
         }
     }
 

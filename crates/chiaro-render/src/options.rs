@@ -77,6 +77,10 @@ pub struct FrameOptions {
     pub texture_path: Vec<String>,
     /// `Option "shadow" "bias"`: the bias of shadow-map lookups that give none.
     pub shadow_bias: Option<f32>,
+    /// `Option "limits" "deepshadowerror"`: how far a deep shadow map's compressed
+    /// functions may stray from the light its texels' samples let through (PRMan's
+    /// default, 0.01).
+    pub deep_shadow_error: f32,
 }
 
 impl Default for FrameOptions {
@@ -111,6 +115,7 @@ impl Default for FrameOptions {
             imager: None,
             texture_path: Vec::new(),
             shadow_bias: None,
+            deep_shadow_error: 0.01,
         }
     }
 }

@@ -717,6 +717,12 @@ impl Samples {
         (self.colours, self.extra) = (colours, extra);
     }
 
+    /// The surfaces that let light through in front of a cell's nearest opaque one, near
+    /// to far, once `resolve` has sorted them (what a deep shadow map is made of).
+    pub fn layers(&self, cell: usize) -> &[Fragment] {
+        &self.fragments[cell]
+    }
+
     /// What `resolve` made: every cell's colour and alpha, and its variables.
     pub fn resolved(&self) -> (&[[f32; 4]], &[f32]) {
         (&self.colours, &self.extra)

@@ -315,6 +315,7 @@ impl Renderer {
                 pixels: pixels.rgba,
                 extra: pixels.extra,
                 depth: pixels.depth,
+                deep: pixels.deep,
                 channels: pixels.channels,
                 ..Film::empty(0, 0)
             },
@@ -695,6 +696,17 @@ impl CallSink for Renderer {
                 }
                 if let Some(p) = call.params.get("eyesplits") {
                     self.eye_splits(ctx, p.value.as_ref());
+                }
+                if let Some(p) = call.params.get("deepshadowerror") {
+                    match p.value.as_ref() {
+                        ValueRef::Floats(v) if v.first().is_some_and(|e| *e >= 0.0) => {
+                            self.options.deep_shadow_error = v[0];
+                        }
+                        _ => ctx.warning(
+                            "REN0073",
+                            "`Option \"limits\" \"deepshadowerror\"` takes one float of at least 0: it is passed over",
+                        ),
+                    }
                 }
             }
             Request::Option if text(&a[0]) == "shadow" => {

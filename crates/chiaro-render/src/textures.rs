@@ -32,7 +32,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 use chiaro_math::{Matrix4, Point3};
 use chiaro_ri::{Ctx, ParamList};
 use chiaro_texture::{
-    latlong, Files, Filter, Footprint, Image, Lookup, MipMap, ShadowMap, Textures, Wrap,
+    latlong, Files, Filter, Footprint, Kind, Lookup, MipMap, ShadowMap, Textures, Wrap,
 };
 use chiaro_vm::{Answer, Grid, Plane, RendererCall, Src};
 
@@ -117,7 +117,7 @@ impl Texturing {
         files: &Files<T>,
         name: &str,
         path: &[String],
-        make: impl FnOnce(Image) -> Result<T, String>,
+        load: impl FnOnce(&Path) -> Result<T, String>,
         instead: &str,
     ) -> Option<Arc<Result<T, String>>> {
         let function = call.function;
@@ -128,7 +128,7 @@ impl Texturing {
             ));
             return None;
         };
-        let loaded = files.get_made(&file, make);
+        let loaded = files.get_with(&file, load);
         if let Err(why) = loaded.as_ref() {
             call.said.push(format!(
                 "{function}() cannot read \"{}\" ({why}): {instead}",
@@ -198,7 +198,8 @@ impl Texturing {
         let first = call.channels.first().copied().unwrap_or(0) as usize;
         let (lookup, per_point) = options(call, count, first);
         zero(call);
-        let make = |image| Ok(MipMap::wrapping(image, wrap));
+        let make =
+            |file: &Path| chiaro_texture::read(file).map(|image| MipMap::wrapping(image, wrap));
         let Some(loaded) = self.open(call, &self.files, &name, path, make, "the result is 0")
         else {
             return true;
@@ -227,18 +228,32 @@ impl Texturing {
 
 impl Texturing {
     /// `textureinfo()`: of a texture that can be read, its `"resolution"` (two floats),
-    /// `"type"` (`"texture"`) and `"channels"`; a texture's matrices (`"viewingmatrix"`,
-    /// `"projectionmatrix"`) belong to shadow maps, which are not made yet, so those and
-    /// other names answer nothing.
+    /// `"type"` (`"texture"`, `"environment"` or `"shadow"`, as its file says) and
+    /// `"channels"`; of a shadow map, deep or not, its `"viewingmatrix"` (world to its
+    /// camera) and `"projectionmatrix"` (world to its screen, −1 to 1 across). Other names
+    /// answer nothing.
     pub(crate) fn info(&self, texture: &str, name: &str, path: &[String]) -> Option<Answer> {
         let file = self.find(texture, path)?;
-        let loaded = self.files.get(&file, [Wrap::Periodic; 2]);
-        let map = loaded.as_ref().as_ref().ok()?;
-        let (w, h) = map.resolution();
-        match name {
-            "resolution" => Some(Answer::Floats(vec![w as f32, h as f32])),
-            "type" => Some(Answer::Strings(vec!["texture".to_owned()])),
-            "channels" => Some(Answer::Floats(vec![map.channels() as f32])),
+        let ((w, h), kind, channels) = if chiaro_texture::is_deep(&file) {
+            let loaded = self.shadows.get_with(&file, ShadowMap::open);
+            let map = loaded.as_ref().as_ref().ok()?;
+            (map.resolution(), Kind::Shadow(map.matrices()), 3)
+        } else {
+            let loaded = self.files.get(&file, [Wrap::Periodic; 2]);
+            let map = loaded.as_ref().as_ref().ok()?;
+            (map.resolution(), map.kind(), map.channels())
+        };
+        let matrix = |m: &chiaro_texture::Matrix| Answer::Floats(m.as_flattened().to_vec());
+        match (name, kind) {
+            ("resolution", _) => Some(Answer::Floats(vec![w as f32, h as f32])),
+            ("type", _) => Some(Answer::Strings(vec![match kind {
+                Kind::Texture => "texture".to_owned(),
+                Kind::Environment => "environment".to_owned(),
+                Kind::Shadow(_) => "shadow".to_owned(),
+            }])),
+            ("channels", _) => Some(Answer::Floats(vec![channels as f32])),
+            ("viewingmatrix", Kind::Shadow([camera, _])) => Some(matrix(&camera)),
+            ("projectionmatrix", Kind::Shadow([_, screen])) => Some(matrix(&screen)),
             _ => None,
         }
     }
@@ -290,16 +305,18 @@ impl Texturing {
         }
         zero(call);
         let instead = "nothing is shadowed";
-        let Some(loaded) = self.open(call, &self.shadows, &name, path, ShadowMap::new, instead)
+        let Some(loaded) = self.open(call, &self.shadows, &name, path, ShadowMap::open, instead)
         else {
             return true;
         };
         let Ok(map) = loaded.as_ref() else {
             return true;
         };
-        let Some((_, out)) = call.result.as_mut() else {
+        let n = call.grid.len();
+        let Some((layout, out)) = call.result.as_mut() else {
             return true;
         };
+        let (plane, comps) = (layout.plane(n), layout.comps.min(3));
         let world = |p: [f32; 3]| {
             let q = to_world.transform_point(Point3::new(p[0], p[1], p[2]));
             [q.x, q.y, q.z]
@@ -350,7 +367,14 @@ impl Texturing {
             if let Some((st, z, half)) = found {
                 let seed =
                     st[0].to_bits() ^ st[1].to_bits().rotate_left(16) ^ z.to_bits().rotate_left(8);
-                out[lane] = map.occlusion(st, half, z, options.bias, options.samples, seed);
+                let stopped = map.occlusion(st, half, z, options.bias, options.samples, seed);
+                if comps == 1 {
+                    out[lane] = (stopped[0] + stopped[1] + stopped[2]) / 3.0;
+                } else {
+                    for (k, v) in stopped.iter().enumerate().take(comps) {
+                        out[k * plane + lane] = *v;
+                    }
+                }
             }
         }
         true

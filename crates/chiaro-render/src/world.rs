@@ -16,6 +16,7 @@ use rayon::prelude::*;
 use crate::aov::{global_comps, layout, mode, width, Channel, Mode};
 use crate::area::AreaShape;
 use crate::buckets::{Frame, Pixels};
+use crate::display::is_deep;
 use crate::jobs::Jobs;
 use crate::options::FrameOptions;
 use crate::plan::{Culled, Dice, Job, Planner, MOST_EYE_SPLITS};
@@ -40,6 +41,7 @@ fn channels(options: &FrameOptions, prims: &[Primitive<'_>]) -> Vec<Channel> {
     let wanted: Vec<(String, Option<usize>)> = options
         .outputs()
         .iter()
+        .filter(|d| !is_deep(&d.driver))
         .filter_map(|d| match mode(&d.mode) {
             Mode::Variable(name, comps) => Some((name, comps)),
             Mode::Color(..) => None,
@@ -388,7 +390,12 @@ impl Renderer {
             depth: options
                 .outputs()
                 .iter()
-                .any(|d| matches!(mode(&d.mode), Mode::Color(_, true))),
+                .any(|d| !is_deep(&d.driver) && matches!(mode(&d.mode), Mode::Color(_, true))),
+            deep: options
+                .outputs()
+                .iter()
+                .any(|d| is_deep(&d.driver))
+                .then_some(options.deep_shadow_error),
         };
         let progress = self
             .progress

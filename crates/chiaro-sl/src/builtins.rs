@@ -412,6 +412,9 @@ pub static BUILTINS: &[Builtin] = &[
     b("shadername", "s", "", MESSAGE, "15.8"),
     b("shadername", "s", "s", MESSAGE, "15.8"),
     // Extensions, in the spec file's order. gather is a statement, like illuminance.
+    // A colour per channel: what coloured glass lets through in a deep shadow map.
+    b("shadow", "c", "sp.", DERIV | RENDERER, "prman"),
+    b("shadow", "c", "spppp.", RENDERER, "prman"),
     b("occlusion", "f", "pnf.", RENDERER, "prman"),
     // Aqsis looks occlusion up in shadow-map occlusion maps.
     b("occlusion", "f", "spnf.", RENDERER, "aqsis"),

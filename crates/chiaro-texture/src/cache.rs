@@ -33,17 +33,27 @@ impl<T> Files<T> {
         Files::default()
     }
 
-    /// What the file at `path` was made into by `make` (read and made the first time).
+    /// What the picture in the file at `path` was made into by `make` (read and made the
+    /// first time).
     pub fn get_made(
         &self,
         path: &Path,
         make: impl FnOnce(Image) -> Result<T, String>,
     ) -> Loaded<T> {
+        self.get_with(path, |path| read(path).and_then(make))
+    }
+
+    /// What `load` made of the file at `path` (the first time it is asked for).
+    pub fn get_with(
+        &self,
+        path: &Path,
+        load: impl FnOnce(&Path) -> Result<T, String>,
+    ) -> Loaded<T> {
         let slot = {
             let mut files = self.files.lock().unwrap_or_else(PoisonError::into_inner);
             Arc::clone(files.entry(path.to_path_buf()).or_default())
         };
-        Arc::clone(slot.get_or_init(|| Arc::new(read(path).and_then(make))))
+        Arc::clone(slot.get_or_init(|| Arc::new(load(path))))
     }
 }
 

@@ -25,6 +25,9 @@ pub struct Image {
     /// A shadow map's matrices from world space to its camera and to its screen (the
     /// Pixar tags 33306 and 33305), where the file carries them.
     pub shadow: Option<[Matrix; 2]>,
+    /// Whether the file says it is an environment map (`txmake`'s and `maketx`'s TIFF tag
+    /// 33302, `"LatLong Environment"` or `"CubeFace Environment"`; an EXR's `envmap`).
+    pub environment: bool,
 }
 
 /// How a file held its samples: a texture made of it keeps them so.
@@ -49,6 +52,7 @@ impl Image {
             depth: Depth::Float,
             wrap: None,
             shadow: None,
+            environment: false,
         }
     }
 
@@ -127,6 +131,9 @@ fn tiff_image(path: &Path) -> Result<Image, String> {
         .get_tag_ascii_string(tiff::tags::Tag::Unknown(crate::make::WRAP_MODES))
         .ok()
         .and_then(|text| wrap_modes(&text));
+    let environment = decoder
+        .get_tag_ascii_string(tiff::tags::Tag::Unknown(crate::make::TEXTURE_FORMAT))
+        .is_ok_and(|text| text.contains("Environment"));
     let shadow = matrix_tag(&mut decoder, crate::make::WORLD_TO_CAMERA)
         .zip(matrix_tag(&mut decoder, crate::make::WORLD_TO_SCREEN))
         .map(|(camera, screen)| [camera, screen]);
@@ -151,6 +158,7 @@ fn tiff_image(path: &Path) -> Result<Image, String> {
     };
     let mut image = sized(width as usize, height as usize, channels, data)?;
     (image.wrap, image.depth, image.shadow) = (wrap, depth, shadow);
+    image.environment = environment;
     Ok(image)
 }
 
@@ -211,8 +219,11 @@ fn exr_image(path: &Path) -> Result<Image, String> {
         .find_map(|other| other.get(&exr::meta::attribute::Text::from("wrapmodes")))
         .and_then(text)
         .and_then(|t| wrap_modes(&t));
+    let environment = [&layer.attributes.other, &image.attributes.other]
+        .iter()
+        .any(|other| other.contains_key(&exr::meta::attribute::Text::from("envmap")));
     let mut image = sized(width, height, channels, data)?;
-    image.wrap = wrap;
+    (image.wrap, image.environment) = (wrap, environment);
     Ok(image)
 }
 

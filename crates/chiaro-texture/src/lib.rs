@@ -5,17 +5,20 @@
 //! (`MipMap::filtered`), so a surface seen at a grazing angle is blurred along the
 //! direction it recedes in and kept sharp across it; an environment map is such a texture
 //! laid out by latitude and longitude (`latlong`); a shadow map is a depth picture with its
-//! camera's matrices, read by percentage-closer filtering (`ShadowMap`). `make` writes the
-//! maps `MakeTexture`, `MakeLatLongEnvironment` and `MakeShadow` ask for.
+//! camera's matrices, read by percentage-closer filtering (`ShadowMap`), or a deep shadow
+//! map (`deep`), which holds at each texel the light let through as a function of depth,
+//! so transparent and coloured surfaces cast the shadows their opacity says. `make` writes
+//! the maps `MakeTexture`, `MakeLatLongEnvironment` and `MakeShadow` ask for.
 //!
 //! The crate knows nothing of shading, grids or files' places: the renderer finds the file,
 //! works out the footprint from the grid's derivatives, and hands both here. What it does
 //! not do yet: tiles and a cache bounded in memory (a texture is held whole, every level,
 //! as floats, for the world), files' own MIP levels (a `.tx` file's finest level is read
-//! and the others built again), cube-face environment maps and deep shadows.
+//! and the others built again) and cube-face environment maps.
 
 mod cache;
 mod decode;
+pub mod deep;
 pub mod latlong;
 mod lookup;
 mod make;
@@ -26,5 +29,5 @@ pub use cache::{Files, Textures};
 pub use decode::{read, Depth, Image};
 pub use lookup::{Filter, Footprint, Lookup};
 pub use make::{make_latlong, make_shadow, make_texture, WORLD_TO_CAMERA, WORLD_TO_SCREEN};
-pub use mip::{MipMap, Wrap};
-pub use shadow::{Matrix, ShadowMap};
+pub use mip::{Kind, MipMap, Wrap};
+pub use shadow::{is_deep, Matrix, ShadowMap};

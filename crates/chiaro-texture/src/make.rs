@@ -16,7 +16,7 @@ use crate::mip::Wrap;
 use crate::shadow::Matrix;
 
 /// The Pixar TIFF tags of a texture's kind and wrap modes.
-const TEXTURE_FORMAT: u16 = 33302;
+pub(crate) const TEXTURE_FORMAT: u16 = 33302;
 pub(crate) const WRAP_MODES: u16 = 33303;
 
 /// The Pixar TIFF tags of a shadow map's matrices from world space to its screen and to

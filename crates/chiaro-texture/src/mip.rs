@@ -3,6 +3,7 @@
 //! level that wrap at its edges as the texture's modes say.
 
 use crate::decode::Image;
+use crate::shadow::Matrix;
 
 /// What a lookup outside [0, 1] reads, per axis (`MakeTexture`'s `swrap`, `twrap`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -55,12 +56,22 @@ struct Level {
     data: Vec<f32>,
 }
 
+/// What a texture's file says it is (`textureinfo()`'s `"type"`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kind {
+    Texture,
+    Environment,
+    /// A shadow map, with its matrices from world space to its camera and screen.
+    Shadow([Matrix; 2]),
+}
+
 /// A texture ready for filtered lookups: its levels, finest first, and its wrap modes.
 #[derive(Clone, Debug)]
 pub struct MipMap {
     channels: usize,
     levels: Vec<Level>,
     wrap: [Wrap; 2],
+    kind: Kind,
 }
 
 impl MipMap {
@@ -68,6 +79,11 @@ impl MipMap {
     /// twice, so every texel of the next is a mean of four.
     pub fn new(image: Image, wrap: [Wrap; 2]) -> MipMap {
         let channels = image.channels.max(1);
+        let kind = match (image.shadow, image.environment) {
+            (Some(views), _) => Kind::Shadow(views),
+            (None, true) => Kind::Environment,
+            (None, false) => Kind::Texture,
+        };
         let mut levels = vec![Level {
             width: image.width.max(1),
             height: image.height.max(1),
@@ -80,6 +96,7 @@ impl MipMap {
             channels,
             levels,
             wrap,
+            kind,
         }
     }
 
@@ -101,6 +118,10 @@ impl MipMap {
 
     pub fn wrap(&self) -> [Wrap; 2] {
         self.wrap
+    }
+
+    pub fn kind(&self) -> Kind {
+        self.kind
     }
 
     /// How many levels the pyramid has.

@@ -5,8 +5,13 @@
 //! (`s = (x + 1) / 2`, `t = (1 − y) / 2`). A lookup is percentage-closer filtering: the
 //! share of stratified samples over the point's footprint in the map where the map holds
 //! something nearer than the point, less a bias, so a surface does not shadow itself.
+//! A deep map (`deep`) answers the same lookup with the light its texels let through to
+//! the point's depth, per colour channel.
 
-use crate::decode::Image;
+use std::path::Path;
+
+use crate::decode::{read, Image};
+use crate::deep::{read_deep, DeepTexels, MAGIC};
 
 /// A 4 × 4 matrix that points (as rows, `p · M`) are multiplied by.
 pub type Matrix = [[f32; 4]; 4];
@@ -16,9 +21,18 @@ pub type Matrix = [[f32; 4]; 4];
 pub struct ShadowMap {
     width: usize,
     height: usize,
-    depth: Vec<f32>,
+    depths: Depths,
     to_camera: Matrix,
     to_screen: Matrix,
+}
+
+/// What a map holds at each texel.
+#[derive(Clone, Debug)]
+enum Depths {
+    /// The nearest surface's depth.
+    Nearest(Vec<f32>),
+    /// The light let through, as a function of depth.
+    Deep(DeepTexels),
 }
 
 impl ShadowMap {
@@ -31,10 +45,37 @@ impl ShadowMap {
         Ok(ShadowMap {
             width: image.width,
             height: image.height,
-            depth,
+            depths: Depths::Nearest(depth),
             to_camera,
             to_screen,
         })
+    }
+
+    /// A deep map of these texels, placed by `views` (world to its camera and screen).
+    pub fn deep(texels: DeepTexels, [to_camera, to_screen]: [Matrix; 2]) -> ShadowMap {
+        ShadowMap {
+            width: texels.width,
+            height: texels.height,
+            depths: Depths::Deep(texels),
+            to_camera,
+            to_screen,
+        }
+    }
+
+    /// The map in the file at `path`: a deep map (`deep::write_deep`'s) or a picture of
+    /// depths with its matrices.
+    pub fn open(path: &Path) -> Result<ShadowMap, String> {
+        if is_deep(path) {
+            let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+            let (texels, views) = read_deep(&bytes)?;
+            return Ok(ShadowMap::deep(texels, views));
+        }
+        read(path).and_then(ShadowMap::new)
+    }
+
+    /// Whether the map holds light let through (a deep map), not only the nearest depth.
+    pub fn is_deep(&self) -> bool {
+        matches!(self.depths, Depths::Deep(_))
     }
 
     pub fn resolution(&self) -> (usize, usize) {
@@ -54,9 +95,11 @@ impl ShadowMap {
         (w > 0.0 && z > 0.0).then(|| ([(x / w + 1.0) * 0.5, (1.0 - y / w) * 0.5], z))
     }
 
-    /// The share of `samples` points spread evenly over the box `half` either side of `st`
-    /// (in `s` and `t`) where the map holds a surface nearer than `z - bias`; each point
-    /// jittered within its stratum by `seed`. Outside the map nothing shadows.
+    /// How much of the light is stopped, per colour channel, over `samples` points spread
+    /// evenly over the box `half` either side of `st` (in `s` and `t`), each jittered
+    /// within its stratum by `seed`: at each, all of it where the map holds a surface
+    /// nearer than `z - bias`, or what a deep map's texel stops before that depth.
+    /// Outside the map nothing shadows.
     pub fn occlusion(
         &self,
         st: [f32; 2],
@@ -65,32 +108,54 @@ impl ShadowMap {
         bias: f32,
         samples: usize,
         seed: u32,
-    ) -> f32 {
+    ) -> [f32; 3] {
         let side = (samples.max(1) as f32).sqrt().ceil() as usize;
-        let mut hidden = 0;
+        let mut hidden = [0.0f32; 3];
         let mut state = seed.wrapping_mul(0x9e37_79b9) ^ 0x85eb_ca6b;
         for j in 0..side {
             for i in 0..side {
                 let (a, b) = (next(&mut state), next(&mut state));
                 let s = st[0] + half[0] * (2.0 * (i as f32 + a) / side as f32 - 1.0);
                 let t = st[1] + half[1] * (2.0 * (j as f32 + b) / side as f32 - 1.0);
-                if self.depth_at(s, t).is_some_and(|d| d < z - bias) {
-                    hidden += 1;
+                let Some((x, y)) = self.texel(s, t) else {
+                    continue;
+                };
+                match &self.depths {
+                    Depths::Nearest(depth) => {
+                        if depth[y * self.width + x] < z - bias {
+                            hidden.iter_mut().for_each(|h| *h += 1.0);
+                        }
+                    }
+                    Depths::Deep(texels) => {
+                        let through = texels.transmittance(x, y, z - bias);
+                        for (h, t) in hidden.iter_mut().zip(through) {
+                            *h += 1.0 - t;
+                        }
+                    }
                 }
             }
         }
-        hidden as f32 / (side * side) as f32
+        hidden.map(|h| h / (side * side) as f32)
     }
 
-    /// The depth the map holds at `(s, t)`, if that is inside it.
-    fn depth_at(&self, s: f32, t: f32) -> Option<f32> {
+    /// The texel at `(s, t)`, if that is inside the map.
+    fn texel(&self, s: f32, t: f32) -> Option<(usize, usize)> {
         let (x, y) = (
             (s * self.width as f32).floor(),
             (t * self.height as f32).floor(),
         );
         let inside = x >= 0.0 && y >= 0.0 && x < self.width as f32 && y < self.height as f32;
-        inside.then(|| self.depth[y as usize * self.width + x as usize])
+        inside.then_some((x as usize, y as usize))
     }
+}
+
+/// Whether the file at `path` begins as a deep shadow map does.
+pub fn is_deep(path: &Path) -> bool {
+    use std::io::Read;
+    let mut head = [0u8; 8];
+    std::fs::File::open(path)
+        .and_then(|mut f| f.read_exact(&mut head))
+        .is_ok_and(|()| &head == MAGIC)
 }
 
 /// `p · M` for a point, all four coordinates.
@@ -136,22 +201,48 @@ mod tests {
         let m = map();
         let (st, z) = m.place([-1.0, 0.5, 4.0]).unwrap();
         assert!((st[0] - 0.375).abs() < 1e-6 && (st[1] - 0.4375).abs() < 1e-6 && z == 4.0);
-        assert_eq!(m.occlusion(st, [0.0; 2], z, 0.05, 16, 7), 1.0);
+        assert_eq!(m.occlusion(st, [0.0; 2], z, 0.05, 16, 7), [1.0; 3]);
         // In front of the square, or beside it: lit.
         let (st, z) = m.place([-0.5, 0.0, 1.0]).unwrap();
-        assert_eq!(m.occlusion(st, [0.0; 2], z, 0.05, 16, 7), 0.0);
+        assert_eq!(m.occlusion(st, [0.0; 2], z, 0.05, 16, 7), [0.0; 3]);
         let (st, z) = m.place([2.0, 0.0, 4.0]).unwrap();
-        assert_eq!(m.occlusion(st, [0.0; 2], z, 0.05, 16, 7), 0.0);
+        assert_eq!(m.occlusion(st, [0.0; 2], z, 0.05, 16, 7), [0.0; 3]);
         assert!(m.place([0.0, 0.0, -1.0]).is_none());
+    }
+
+    #[test]
+    fn a_deep_map_stops_what_its_texels_stop_before_the_depth() {
+        let views = map().matrices();
+        // The left half of the texels hold a 50 % red-tinted glass at depth 2.
+        let glass = vec![[2.0, 1.0, 1.0, 1.0], [2.0, 0.9, 0.5, 0.5]];
+        let texels: Vec<Vec<crate::deep::Knot>> = (0..64 * 64)
+            .map(|i| {
+                if i % 64 < 32 {
+                    glass.clone()
+                } else {
+                    Vec::new()
+                }
+            })
+            .collect();
+        let m = ShadowMap::deep(DeepTexels::new(64, 64, &texels), views);
+        assert!(m.is_deep());
+        let (st, z) = m.place([-1.0, 0.5, 4.0]).unwrap();
+        let v = m.occlusion(st, [0.0; 2], z, 0.05, 16, 7);
+        assert!(
+            (v[0] - 0.1).abs() < 1e-6 && v[1] == 0.5 && v[2] == 0.5,
+            "{v:?}"
+        );
+        let (st, z) = m.place([-0.5, 0.0, 1.0]).unwrap();
+        assert_eq!(m.occlusion(st, [0.0; 2], z, 0.05, 16, 7), [0.0; 3]);
     }
 
     #[test]
     fn a_footprint_across_the_edge_is_shadowed_by_the_share_it_covers() {
         let m = map();
         // Centred on the square's edge (s = 0.5), a quarter of the map wide: half hidden.
-        let v = m.occlusion([0.5, 0.5], [0.125, 0.125], 4.0, 0.05, 256, 3);
+        let v = m.occlusion([0.5, 0.5], [0.125, 0.125], 4.0, 0.05, 256, 3)[0];
         assert!((v - 0.5).abs() < 0.07, "{v}");
-        let v = m.occlusion([0.375, 0.5], [0.25, 0.1], 4.0, 0.05, 256, 3);
+        let v = m.occlusion([0.375, 0.5], [0.25, 0.1], 4.0, 0.05, 256, 3)[1];
         assert!((v - 0.75).abs() < 0.07, "{v}");
     }
 }

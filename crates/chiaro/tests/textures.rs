@@ -265,6 +265,76 @@ fn a_shadow_map_shadows_the_floor_where_the_geometry_puts_the_shadow() {
     }
 }
 
+/// A deep shadow map rendered by one frame and read by the next
+/// (`testsuite/textures/deepshadow`): the spotlight and floor of the shadow scene, with
+/// squares in the map only whose shadows let through what their opacity leaves: half the
+/// light behind a 50 % grey square, `(0.75, 0.5, 0.25)` of it behind glass of opacity
+/// `(0.25, 0.5, 0.75)`, a quarter behind two 50 % squares one above the other, none
+/// behind an opaque one; everywhere else the floor is lit in full (no self-shadowing).
+#[test]
+fn a_deep_shadow_map_lets_through_what_transparent_surfaces_leave() {
+    let (out, clean, stderr) = render("deepshadow", "deepshadow");
+    assert!(clean && stderr.is_empty(), "{stderr}");
+    let p = read_float_tiff(&out.join("deep.tif"));
+    // Pixel centres: 80 across [-2.5, 2.5]; the picture's top is +z.
+    let place = |i: usize| -2.5 + 5.0 * (i as f32 + 0.5) / 80.0;
+    // Each shadow: x and z ranges, and what it lets through.
+    let shadows: [([f32; 2], [f32; 2], [f32; 3]); 4] = [
+        ([-2.0, -1.0], [-0.5, 0.5], [0.5; 3]),
+        ([1.0, 2.0], [-0.5, 0.5], [0.75, 0.5, 0.25]),
+        ([-0.5, 0.5], [-2.0, -1.0], [0.25; 3]),
+        ([-0.5, 0.5], [1.0, 2.0], [0.0; 3]),
+    ];
+    // How far inside (or outside) a range a coordinate is.
+    let inside = |v: f32, [lo, hi]: [f32; 2]| (v - lo).min(hi - v);
+    let margin = 0.15;
+    let mut checked = [0usize; 5];
+    for y in 0..80 {
+        for x in 0..80 {
+            let (wx, wz) = (place(x), -place(y));
+            let d = (wx * wx + wz * wz + 25.0).sqrt();
+            let lit = 3125.0 / d.powi(5);
+            let depth =
+                |(xs, zs, _): &([f32; 2], [f32; 2], [f32; 3])| inside(wx, *xs).min(inside(wz, *zs));
+            let through = match shadows.iter().position(|s| depth(s) > margin) {
+                Some(k) => {
+                    checked[k] += 1;
+                    shadows[k].2
+                }
+                None if shadows.iter().all(|s| depth(s) < -margin) => {
+                    checked[4] += 1;
+                    [1.0; 3]
+                }
+                None => continue,
+            };
+            let got = p.px[y * 80 + x];
+            for c in 0..3 {
+                let want = lit * through[c];
+                assert!(
+                    (got[c] - want).abs() < 0.01 * lit,
+                    "({x}, {y}) channel {c}: {}, not {want}",
+                    got[c]
+                );
+            }
+        }
+    }
+    assert!(
+        checked.iter().all(|n| *n > 100),
+        "pixels checked: {checked:?}"
+    );
+    // info.tif: textureinfo() of the deep map and of a flat one of the same frame: both
+    // shadow maps 256 wide, whose matrices place the light and the floor below it.
+    let p = read_float_tiff(&out.join("info.tif"));
+    for (k, got) in p.px.iter().enumerate() {
+        assert!(
+            got[..3] == [1.0, 0.5, 1.0],
+            "info.tif ({}, {}): {got:?}",
+            k % 16,
+            k / 16
+        );
+    }
+}
+
 /// Someone else's shadow pass (`shared/scenes/rib-corpus`, `yingzm__rayer`'s chapter on
 /// shadows: a `"file" "z"` picture from the light, `MakeShadow`, then `shadowspot`
 /// reading the map): under the sphere the floor is lit by the ambient light alone (0.1 of
