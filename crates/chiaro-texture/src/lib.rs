@@ -23,6 +23,7 @@ pub mod latlong;
 mod lookup;
 mod make;
 mod mip;
+mod resize;
 mod shadow;
 
 pub use cache::{Files, Textures};
@@ -30,4 +31,5 @@ pub use decode::{read, Depth, Image};
 pub use lookup::{Filter, Footprint, Lookup};
 pub use make::{make_latlong, make_shadow, make_texture, WORLD_TO_CAMERA, WORLD_TO_SCREEN};
 pub use mip::{Kind, MipMap, Wrap};
+pub use resize::{resize, resized, Resample};
 pub use shadow::{is_deep, Matrix, ShadowMap};

@@ -9,6 +9,7 @@ mod render;
 mod shade;
 mod shader;
 mod sloinfo;
+mod txmake;
 
 use std::process::ExitCode;
 
@@ -39,6 +40,8 @@ enum Command {
     Shade(shade::Args),
     /// Show a compiled shader's parameters and defaults.
     Sloinfo(sloinfo::Args),
+    /// Make a picture a texture, environment map or shadow map, with PRMan's txmake flags.
+    Txmake(txmake::Args),
 }
 
 /// How diagnostics are printed.
@@ -72,5 +75,6 @@ fn main() -> ExitCode {
         Command::Render(args) => render::run(args),
         Command::Shade(args) => shade::run(args),
         Command::Sloinfo(args) => sloinfo::run(args),
+        Command::Txmake(args) => txmake::run(args),
     }
 }

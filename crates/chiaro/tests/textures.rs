@@ -385,3 +385,77 @@ fn a_corpus_shadow_pass_makes_a_map_and_its_picture_shadows_with_it() {
         assert!(ring > 0.15, "in the cone beside the shadow: {ring}");
     }
 }
+
+/// `chiaro txmake` with PRMan's flags: a 100 × 60 ramp made a clamped float texture of
+/// the next powers of two (128 × 64) reads back the same ramp over its new texels, with
+/// the wrap modes in the file; `-newer` leaves a texture newer than its picture alone;
+/// a flag it does not know is an error that names it.
+#[test]
+fn txmake_makes_a_resized_texture_with_prman_flags() {
+    let out = fresh("txmake");
+    let picture = out.join("ramp.png");
+    let (w, h) = (100usize, 60usize);
+    let mut encoder =
+        png::Encoder::new(std::fs::File::create(&picture).unwrap(), w as u32, h as u32);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Sixteen);
+    let mut data = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let v = [
+                (x as f32 + 0.5) / w as f32,
+                (y as f32 + 0.5) / h as f32,
+                0.25,
+            ];
+            for c in v {
+                data.extend_from_slice(&((c * 65535.0).round() as u16).to_be_bytes());
+            }
+        }
+    }
+    encoder
+        .write_header()
+        .unwrap()
+        .write_image_data(&data)
+        .unwrap();
+    let txmake = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_chiaro"))
+            .arg("txmake")
+            .args(args)
+            .current_dir(&out)
+            .output()
+            .expect("chiaro runs")
+    };
+    let o = txmake(&[
+        "-mode", "clamp", "-resize", "up", "-filter", "triangle", "-float", "ramp.png", "ramp.tx",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut d =
+        tiff::decoder::Decoder::new(std::fs::File::open(out.join("ramp.tx")).unwrap()).unwrap();
+    assert_eq!(d.dimensions().unwrap(), (128, 64));
+    let modes = d
+        .get_tag_ascii_string(tiff::tags::Tag::Unknown(33303))
+        .unwrap();
+    assert_eq!(modes.trim_end_matches('\0'), "clamp,clamp");
+    let tiff::decoder::DecodingResult::F32(texels) = d.read_image().unwrap() else {
+        panic!("ramp.tx is not float");
+    };
+    for y in 4..60 {
+        for x in 4..124 {
+            let got = &texels[(y * 128 + x) * 3..(y * 128 + x + 1) * 3];
+            let want = [(x as f32 + 0.5) / 128.0, (y as f32 + 0.5) / 64.0, 0.25];
+            assert!(
+                (0..3).all(|c| (got[c] - want[c]).abs() < 0.005),
+                "({x}, {y}): {got:?}, not {want:?}"
+            );
+        }
+    }
+    let o = txmake(&["-newer", "-verbose", "ramp.png", "ramp.tx"]);
+    let said = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success() && said.contains("up to date"), "{said}");
+    let o = txmake(&["-frobnicate", "ramp.png", "ramp.tx"]);
+    let said = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.code() == Some(2) && said.contains("-frobnicate"),
+        "{said}"
+    );
+}

@@ -1,0 +1,248 @@
+//! `chiaro txmake`: a picture made into a texture, an environment map or a shadow map, with
+//! PRMan's `txmake` flags, so the Makefiles shader writers keep for PRMan run unchanged
+//! (`txmake -mode periodic -resize up- wood.tif wood.tx`). Its flags are single-dash words
+//! followed by their values, as PRMan's are, so they are read here rather than by `clap`.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use chiaro_texture::{read, resize, resized, Depth, Resample, Wrap};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// PRMan's flags, then the picture and the file to write: `-mode`/`-smode`/`-tmode`
+    /// black|clamp|periodic, `-resize` up|down|round|none (and the `-` forms; up by
+    /// default), `-filter` box|triangle|gaussian|catmull-rom|mitchell|sinc (of the resize),
+    /// `-byte`/`-short`/`-float`, `-envlatl` (a lat-long environment map), `-shadow` (a
+    /// shadow map of a depth picture Chiaro rendered), `-newer` (only where the picture is
+    /// newer than the file), `-verbose`.
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true, required = true)]
+    words: Vec<String>,
+}
+
+/// What a run makes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Texture,
+    LatLong,
+    Shadow,
+}
+
+/// The flags read.
+#[derive(Debug)]
+struct Request {
+    kind: Kind,
+    wrap: [Wrap; 2],
+    resize: String,
+    filter: Resample,
+    depth: Option<Depth>,
+    newer: bool,
+    verbose: bool,
+    files: Vec<PathBuf>,
+}
+
+/// PRMan flags that take a value and that Chiaro reads but does not heed: said, then
+/// passed over with their value.
+const UNHEEDED: &[&str] = &[
+    "-compression",
+    "-pattern",
+    "-sfilterwidth",
+    "-tfilterwidth",
+    "-filterwidth",
+    "-format",
+    "-fov",
+];
+
+/// Reads the words of a command line; what is passed over is said in `notes`.
+fn parse(words: &[String], notes: &mut Vec<String>) -> Result<Request, String> {
+    let mut r = Request {
+        kind: Kind::Texture,
+        wrap: [Wrap::Black; 2],
+        resize: "up".to_owned(),
+        filter: Resample::Box,
+        depth: None,
+        newer: false,
+        verbose: false,
+        files: Vec::new(),
+    };
+    let mut words = words.iter();
+    while let Some(word) = words.next() {
+        let mut value = |flag: &str| {
+            words
+                .next()
+                .cloned()
+                .ok_or_else(|| format!("{flag} needs a value"))
+        };
+        let mode = |flag: &str, name: String| {
+            Wrap::named(&name)
+                .ok_or_else(|| format!("{flag} takes black, clamp or periodic, not \"{name}\""))
+        };
+        match word.as_str() {
+            "-mode" => r.wrap = [mode("-mode", value("-mode")?)?; 2],
+            "-smode" => r.wrap[0] = mode("-smode", value("-smode")?)?,
+            "-tmode" => r.wrap[1] = mode("-tmode", value("-tmode")?)?,
+            "-resize" => {
+                let v = value("-resize")?;
+                if resized(&v, 1).is_none() {
+                    return Err(format!(
+                        "-resize takes up, down, round or none (or up-, down-, round-), not \"{v}\""
+                    ));
+                }
+                r.resize = v;
+            }
+            "-filter" => {
+                let v = value("-filter")?;
+                r.filter = Resample::named(&v).ok_or_else(|| {
+                    format!("-filter takes box, triangle, gaussian, catmull-rom, mitchell or sinc, not \"{v}\"")
+                })?;
+            }
+            "-byte" => r.depth = Some(Depth::Byte),
+            "-short" => r.depth = Some(Depth::Word),
+            "-float" | "-half" => r.depth = Some(Depth::Float),
+            "-envlatl" => r.kind = Kind::LatLong,
+            "-shadow" => r.kind = Kind::Shadow,
+            "-newer" => r.newer = true,
+            "-verbose" => r.verbose = true,
+            "-envcube" => {
+                return Err("-envcube (cube-face environment maps) is not made yet".to_owned())
+            }
+            flag if UNHEEDED.contains(&flag) => {
+                let v = value(flag)?;
+                notes.push(format!("{flag} {v} is not heeded by Chiaro: passed over"));
+            }
+            flag if flag.starts_with('-') && flag.len() > 1 => {
+                return Err(format!("{flag} is not a txmake flag Chiaro knows"))
+            }
+            file => r.files.push(PathBuf::from(file)),
+        }
+    }
+    if r.files.len() != 2 {
+        return Err(format!(
+            "txmake takes a picture and the file to write, not {} names",
+            r.files.len()
+        ));
+    }
+    Ok(r)
+}
+
+/// Whether `made` is newer than `from` (so `-newer` leaves it).
+fn up_to_date(from: &Path, made: &Path) -> bool {
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    matches!((modified(from), modified(made)), (Some(a), Some(b)) if b >= a)
+}
+
+/// Makes what the request asks for.
+fn make(r: &Request) -> Result<(), String> {
+    let (from, to) = (&r.files[0], &r.files[1]);
+    let mut image = read(from).map_err(|e| format!("cannot read {}: {e}", from.display()))?;
+    let wrap = match r.kind {
+        Kind::LatLong => [Wrap::Periodic, Wrap::Clamp],
+        Kind::Texture | Kind::Shadow => r.wrap,
+    };
+    if r.kind != Kind::Shadow {
+        let size = (
+            resized(&r.resize, image.width).unwrap_or(image.width),
+            resized(&r.resize, image.height).unwrap_or(image.height),
+        );
+        if size != (image.width, image.height) {
+            if r.verbose {
+                eprintln!(
+                    "txmake: {} resized from {} × {} to {} × {}",
+                    from.display(),
+                    image.width,
+                    image.height,
+                    size.0,
+                    size.1
+                );
+            }
+            image = resize(&image, size, r.filter, wrap);
+        }
+        if let Some(depth) = r.depth {
+            image.depth = depth;
+        }
+    }
+    let written = match r.kind {
+        Kind::Texture => chiaro_texture::make_texture(&image, wrap, to),
+        Kind::LatLong => chiaro_texture::make_latlong(&image, to),
+        Kind::Shadow => chiaro_texture::make_shadow(&image, to),
+    };
+    written.map_err(|e| format!("cannot make {} of {}: {e}", to.display(), from.display()))
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let mut notes = Vec::new();
+    let request = parse(&args.words, &mut notes);
+    for note in &notes {
+        eprintln!("txmake: warning: {note}");
+    }
+    let r = match request {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("txmake: error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if r.newer && up_to_date(&r.files[0], &r.files[1]) {
+        if r.verbose {
+            eprintln!("txmake: {} is up to date", r.files[1].display());
+        }
+        return ExitCode::SUCCESS;
+    }
+    match make(&r) {
+        Ok(()) => {
+            if r.verbose {
+                eprintln!("txmake: wrote {}", r.files[1].display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("txmake: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn words(line: &str) -> Vec<String> {
+        line.split_whitespace().map(str::to_owned).collect()
+    }
+
+    #[test]
+    fn prman_flags_are_read_as_prman_reads_them() {
+        let mut notes = Vec::new();
+        let r = parse(
+            &words("-smode periodic -tmode clamp -resize round- -filter catmull-rom -short -compression lzw a.tif a.tx"),
+            &mut notes,
+        )
+        .unwrap();
+        assert_eq!(r.wrap, [Wrap::Periodic, Wrap::Clamp]);
+        assert_eq!(
+            (r.resize.as_str(), r.filter, r.depth),
+            ("round-", Resample::CatmullRom, Some(Depth::Word))
+        );
+        assert_eq!(r.files, [PathBuf::from("a.tif"), PathBuf::from("a.tx")]);
+        assert_eq!(notes.len(), 1, "{notes:?}");
+        assert_eq!(
+            parse(&words("-envlatl sky.exr sky.tx"), &mut notes)
+                .unwrap()
+                .kind,
+            Kind::LatLong
+        );
+    }
+
+    #[test]
+    fn a_wrong_flag_or_value_says_which() {
+        let mut notes = Vec::new();
+        let err = |line: &str| parse(&words(line), &mut Vec::new()).unwrap_err();
+        assert!(err("-mode wobbly a b").contains("\"wobbly\""));
+        assert!(err("-resize sideways a b").contains("\"sideways\""));
+        assert!(err("-frobnicate a b").contains("-frobnicate"));
+        assert!(err("-mode").contains("needs a value"));
+        assert!(err("a.tif").contains("not 1 names"));
+        assert!(err("-envcube a b c d e f g").contains("not made yet"));
+        assert!(parse(&words("a b"), &mut notes).is_ok());
+    }
+}
