@@ -93,6 +93,7 @@ impl RendererServices for FrameServices<'_> {
                 true
             }
             ("texture", _) => self.textures.texture(call, &self.options.texture_path),
+            ("bump", _) => crate::textures::bump(call),
             ("environment", _) if !raytraced => {
                 self.textures.environment(call, &self.options.texture_path)
             }
@@ -435,8 +436,6 @@ const NOT_RENDERED: &[Request] = &[
     Request::RelativeDetail,
     Request::ColorSamples,
     Request::Deformation,
-    Request::MakeBump,
-    Request::MakeCubeFaceEnvironment,
     Request::SolidBegin,
 ];
 
@@ -560,7 +559,7 @@ impl CallSink for Renderer {
             Request::MakeTexture => {
                 let args = [0, 1, 2, 3, 4].map(|i| text(&a[i]));
                 let made = crate::textures::Made::Texture([args[2], args[3]]);
-                let (names, filter) = ([args[0], args[1]], args[4]);
+                let (names, filter) = ((&[args[0]][..], args[1]), args[4]);
                 self.textures.make(
                     ctx,
                     made,
@@ -571,7 +570,7 @@ impl CallSink for Renderer {
                 );
             }
             Request::MakeShadow => {
-                let names = [text(&a[0]), text(&a[1])];
+                let names = (&[text(&a[0])][..], text(&a[1]));
                 self.textures.make(
                     ctx,
                     crate::textures::Made::Shadow,
@@ -582,7 +581,7 @@ impl CallSink for Renderer {
                 );
             }
             Request::MakeLatLongEnvironment => {
-                let (names, filter) = ([text(&a[0]), text(&a[1])], text(&a[2]));
+                let (names, filter) = ((&[text(&a[0])][..], text(&a[1])), text(&a[2]));
                 self.textures.make(
                     ctx,
                     crate::textures::Made::LatLong,
@@ -592,6 +591,22 @@ impl CallSink for Renderer {
                     &self.options.texture_path,
                 );
             }
+            Request::MakeCubeFaceEnvironment => {
+                let faces = [0, 1, 2, 3, 4, 5].map(|i| text(&a[i]));
+                let made = crate::textures::Made::Cube(float(&a[7]));
+                self.textures.make(
+                    ctx,
+                    made,
+                    (&faces, text(&a[6])),
+                    text(&a[8]),
+                    call.params,
+                    &self.options.texture_path,
+                );
+            }
+            Request::MakeBump if self.unrendered.insert(Request::MakeBump) => ctx.warning(
+                "REN0101",
+                "`MakeBump` is obsolete (RI spec 3.2 keeps it for old files; bump maps are read as textures with `texture()` and displaced in the shader): it makes nothing",
+            ),
             r if NOT_RENDERED.contains(&r) && self.unrendered.insert(r) => ctx.warning(
                 "REN0101",
                 format!("`{}` is not rendered yet: it is ignored", r.name()),

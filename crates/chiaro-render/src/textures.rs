@@ -14,16 +14,18 @@
 //! `MakeTexture` or a texture tool) wraps `"periodic"`, as BMRT read plain TIFFs.
 //!
 //! `environment()`'s footprint is where the grid's differences of its direction fall on
-//! the map (`chiaro_texture::latlong`), or its four directions'; cube-face maps are not made
-//! yet.
+//! the map, lat-long or cube-face as the file says (`chiaro_texture::Environment`), or its
+//! four directions'. Environment maps are cached apart from textures, so one file read both
+//! ways wraps as each needs.
 //!
 //! `shadow()` is percentage-closer filtering of a shadow map (`chiaro_texture::ShadowMap`,
-//! which a frame displaying `"shadow"` writes) over where the grid's differences of `P` fall
-//! in the map.
+//! which a frame displaying `"shadow"` writes, or a deep one of `"deepshad"`) over where the
+//! grid's differences of `P` fall in the map, in a float or per colour channel.
 //!
-//! `MakeTexture`, `MakeLatLongEnvironment` and `MakeShadow` write their maps into the
-//! output folder, as displays are written, where lookups then find them (after the working
-//! folder, before the search path).
+//! `MakeTexture`, `MakeLatLongEnvironment`, `MakeCubeFaceEnvironment` and `MakeShadow`
+//! write their maps into the output folder, as displays are written, where lookups then
+//! find them (after the working folder, before the search path). `MakeBump` and `bump()`
+//! are obsolete (RI 3.2) and said to be.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -32,17 +34,19 @@ use std::sync::{Arc, Mutex, PoisonError};
 use chiaro_math::{Matrix4, Point3};
 use chiaro_ri::{Ctx, ParamList};
 use chiaro_texture::{
-    latlong, Files, Filter, Footprint, Kind, Lookup, MipMap, ShadowMap, Textures, Wrap,
+    Environment, Files, Filter, Footprint, Image, Kind, Lookup, MipMap, ShadowMap, Textures, Wrap,
 };
 use chiaro_vm::{Answer, Grid, Plane, RendererCall, Src};
 
 use crate::calls::{optional, visited};
 
 /// What a `Make...` request makes: a texture of the given wrap modes, a lat-long
-/// environment map, or a shadow map of a depth picture.
+/// environment map, a cube-face one of six pictures seen with a field of view (degrees),
+/// or a shadow map of a depth picture.
 pub(crate) enum Made<'a> {
     Texture([&'a str; 2]),
     LatLong,
+    Cube(f32),
     Shadow,
 }
 
@@ -51,6 +55,7 @@ pub(crate) enum Made<'a> {
 /// not in every folder again).
 pub struct Texturing {
     files: Textures,
+    environments: Files<Environment>,
     shadows: Files<ShadowMap>,
     made: PathBuf,
     scenes: Vec<PathBuf>,
@@ -62,6 +67,7 @@ impl Texturing {
     pub fn new(made: &Path) -> Texturing {
         Texturing {
             files: Textures::new(),
+            environments: Files::new(),
             shadows: Files::new(),
             made: made.to_owned(),
             scenes: Vec::new(),
@@ -80,6 +86,7 @@ impl Texturing {
     /// written them).
     pub fn forget(&mut self) {
         self.files = Textures::new();
+        self.environments = Files::new();
         self.shadows = Files::new();
         self.found = Mutex::default();
     }
@@ -150,8 +157,12 @@ impl Texturing {
             return true;
         };
         let grid = call.grid;
-        self.look_up(call, path, count, [Wrap::Periodic; 2], |i| {
-            Some(at.footprint(grid, i))
+        let load = |file: &Path| {
+            chiaro_texture::read(file).map(|image| MipMap::wrapping(image, [Wrap::Periodic; 2]))
+        };
+        self.look_up(call, path, count, (&self.files, load), |map, i| {
+            let (st, footprint) = at.footprint(grid, i);
+            Some((map, st, footprint))
         })
     }
 
@@ -165,30 +176,30 @@ impl Texturing {
         let step = |d: &Src<'_>, i: usize, along_u: bool| -> [f32; 3] {
             std::array::from_fn(|k| difference(d, k, grid, i, along_u))
         };
-        let wrap = [Wrap::Periodic, Wrap::Clamp];
+        let files = (&self.environments, Environment::open);
         match given.as_slice() {
-            [r] => self.look_up(call, path, count, wrap, |i| {
-                latlong::around(r.get::<3>(i), step(r, i, true), step(r, i, false))
+            [r] => self.look_up(call, path, count, files, |map, i| {
+                map.around(r.get::<3>(i), step(r, i, true), step(r, i, false))
             }),
-            [r1, r2, r3, r4] => self.look_up(call, path, count, wrap, |i| {
-                latlong::corners([r1, r2, r3, r4].map(|r| r.get::<3>(i)))
+            [r1, r2, r3, r4] => self.look_up(call, path, count, files, |map, i| {
+                map.corners([r1, r2, r3, r4].map(|r| r.get::<3>(i)))
             }),
             _ => false,
         }
     }
 
-    /// Answers a lookup into the call's result (float or colour) from the texture its
-    /// first argument names, whose coordinates take `count` arguments after the name and
-    /// give each point its place and footprint (`None`: the point reads nothing); a file
-    /// that says nothing of its wrap modes wraps as `wrap`. Zero where the file cannot be
-    /// found or read, said once with the reason.
-    fn look_up(
+    /// Answers a lookup into the call's result (float or colour) from the file its first
+    /// argument names, made by `load` into what `files` caches: the coordinates take
+    /// `count` arguments after the name, and `at` gives each point the pyramid it reads,
+    /// its place there and its footprint (`None`: the point reads nothing). Zero where the
+    /// file cannot be found or read, said once with the reason.
+    fn look_up<T>(
         &self,
         call: &mut RendererCall<'_>,
         path: &[String],
         count: usize,
-        wrap: [Wrap; 2],
-        at: impl Fn(usize) -> Option<([f32; 2], Footprint)>,
+        (files, load): (&Files<T>, impl FnOnce(&Path) -> Result<T, String>),
+        at: impl for<'m> Fn(&'m T, usize) -> Option<(&'m MipMap, [f32; 2], Footprint)>,
     ) -> bool {
         let Some(Some(name)) = call.strings.first().cloned() else {
             return false;
@@ -198,13 +209,10 @@ impl Texturing {
         let first = call.channels.first().copied().unwrap_or(0) as usize;
         let (lookup, per_point) = options(call, count, first);
         zero(call);
-        let make =
-            |file: &Path| chiaro_texture::read(file).map(|image| MipMap::wrapping(image, wrap));
-        let Some(loaded) = self.open(call, &self.files, &name, path, make, "the result is 0")
-        else {
+        let Some(loaded) = self.open(call, files, &name, path, load, "the result is 0") else {
             return true;
         };
-        let Ok(map) = loaded.as_ref() else {
+        let Ok(file) = loaded.as_ref() else {
             return true;
         };
         let Some((layout, out)) = call.result.as_mut() else {
@@ -213,7 +221,7 @@ impl Texturing {
         let (plane, comps) = (layout.plane(n), layout.comps.min(3));
         let mut texel = [0.0f32; 3];
         for &lane in &lanes {
-            let Some((st, footprint)) = at(lane) else {
+            let Some((map, st, footprint)) = at(file, lane) else {
                 continue;
             };
             let lookup = per_point.at(lookup, lane);
@@ -430,6 +438,16 @@ impl<'a> Coordinates<'a> {
     }
 }
 
+/// `bump()`, which RI 3.2 keeps only for old shaders (its bump maps are made by the
+/// obsolete `MakeBump`): zero, said once for the call with what to write instead.
+pub(crate) fn bump(call: &mut RendererCall<'_>) -> bool {
+    zero(call);
+    call.said.push(
+        "bump() is obsolete (RI spec 3.2): it gives 0; read a height with texture() and move P along N in a displacement shader instead".to_owned(),
+    );
+    true
+}
+
 /// Zero at every point the call visits, in every component of its result: what a lookup
 /// gives where it reads nothing.
 fn zero(call: &mut RendererCall<'_>) {
@@ -554,16 +572,17 @@ impl Texturing {
     }
 
     /// `MakeTexture picture texture swrap twrap filter swidth twidth`,
-    /// `MakeLatLongEnvironment picture texture filter swidth twidth` and `MakeShadow
-    /// picture texture` (a depth picture of Chiaro's, which carries its camera's matrices):
-    /// the picture (found as a texture is) written as what `made` says into the output
-    /// folder. The MIP levels are made when the texture is read, of 2 × 2 means whatever
-    /// the filter: a filter other than a box is said to be passed over.
+    /// `MakeLatLongEnvironment picture texture filter swidth twidth`,
+    /// `MakeCubeFaceEnvironment px nx py ny pz nz texture fov filter swidth twidth` and
+    /// `MakeShadow picture texture` (a depth picture of Chiaro's, which carries its
+    /// camera's matrices): the pictures (found as a texture is) written as what `made` says
+    /// into the output folder. The MIP levels are made when the texture is read, of 2 × 2
+    /// means whatever the filter: a filter other than a box is said to be passed over.
     pub(crate) fn make(
         &mut self,
         ctx: &mut Ctx<'_>,
         made: Made<'_>,
-        [picture, texture]: [&str; 2],
+        (pictures, texture): (&[&str], &str),
         filter: &str,
         params: &ParamList,
         path: &[String],
@@ -571,6 +590,7 @@ impl Texturing {
         let request = match made {
             Made::Texture(_) => "MakeTexture",
             Made::LatLong => "MakeLatLongEnvironment",
+            Made::Cube(_) => "MakeCubeFaceEnvironment",
             Made::Shadow => "MakeShadow",
         };
         let wrap = match made {
@@ -583,7 +603,7 @@ impl Texturing {
                     Wrap::Black
                 })
             })),
-            Made::LatLong | Made::Shadow => None,
+            Made::LatLong | Made::Cube(_) | Made::Shadow => None,
         };
         if filter != "box" {
             ctx.warning(
@@ -600,32 +620,45 @@ impl Texturing {
                 ),
             );
         }
-        let Some(from) = self.look_for(picture, path) else {
-            ctx.error(
-                "REN0070",
-                format!(
-                    "`{request}` finds no picture \"{picture}\" (looked in {})",
-                    self.places(path)
-                ),
-            );
-            return;
-        };
+        let mut found = Vec::new();
+        for picture in pictures {
+            let Some(from) = self.look_for(picture, path) else {
+                ctx.error(
+                    "REN0070",
+                    format!(
+                        "`{request}` finds no picture \"{picture}\" (looked in {})",
+                        self.places(path)
+                    ),
+                );
+                return;
+            };
+            found.push(from);
+        }
         let to = self.made.join(texture);
-        let written = chiaro_texture::read(&from).and_then(|image| match (&made, wrap) {
-            (Made::Texture(_), Some(wrap)) => chiaro_texture::make_texture(&image, wrap, &to),
-            (Made::Shadow, _) => chiaro_texture::make_shadow(&image, &to),
-            _ => chiaro_texture::make_latlong(&image, &to),
+        let images: Result<Vec<Image>, String> = found
+            .iter()
+            .map(|from| {
+                chiaro_texture::read(from).map_err(|why| format!("{}: {why}", from.display()))
+            })
+            .collect();
+        let written = images.and_then(|images| match (&made, wrap, images.as_slice()) {
+            (Made::Texture(_), Some(wrap), [image]) => {
+                chiaro_texture::make_texture(image, wrap, &to)
+            }
+            (Made::Shadow, _, [image]) => chiaro_texture::make_shadow(image, &to),
+            (Made::Cube(fov), _, faces) => {
+                let faces: &[Image; 6] = faces.try_into().map_err(|_| "six faces are needed")?;
+                chiaro_texture::cube::make_cube(faces, *fov, &to)
+            }
+            (_, _, [image]) => chiaro_texture::make_latlong(image, &to),
+            _ => Err(format!("{request} takes one picture")),
         });
         match written {
             // What was read of a file of the same name is let go, and where names led.
             Ok(()) => self.forget(),
             Err(why) => ctx.error(
                 "REN0070",
-                format!(
-                    "`{request}` makes no texture \"{}\" of \"{}\": {why}",
-                    to.display(),
-                    from.display()
-                ),
+                format!("`{request}` makes no texture \"{}\": {why}", to.display()),
             ),
         }
     }

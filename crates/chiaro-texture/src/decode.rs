@@ -25,9 +25,18 @@ pub struct Image {
     /// A shadow map's matrices from world space to its camera and to its screen (the
     /// Pixar tags 33306 and 33305), where the file carries them.
     pub shadow: Option<[Matrix; 2]>,
-    /// Whether the file says it is an environment map (`txmake`'s and `maketx`'s TIFF tag
-    /// 33302, `"LatLong Environment"` or `"CubeFace Environment"`; an EXR's `envmap`).
-    pub environment: bool,
+    /// The environment map the file says it is (`txmake`'s and `maketx`'s TIFF tag 33302,
+    /// `"LatLong Environment"` or `"CubeFace Environment"`; an EXR's `envmap`).
+    pub envmap: Option<Envmap>,
+}
+
+/// How an environment map lays out its directions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Envmap {
+    /// By latitude and longitude (`latlong`).
+    LatLong,
+    /// Six faces of a cube (`cube`).
+    Cube,
 }
 
 /// How a file held its samples: a texture made of it keeps them so.
@@ -52,7 +61,7 @@ impl Image {
             depth: Depth::Float,
             wrap: None,
             shadow: None,
-            environment: false,
+            envmap: None,
         }
     }
 
@@ -131,9 +140,14 @@ fn tiff_image(path: &Path) -> Result<Image, String> {
         .get_tag_ascii_string(tiff::tags::Tag::Unknown(crate::make::WRAP_MODES))
         .ok()
         .and_then(|text| wrap_modes(&text));
-    let environment = decoder
+    let envmap = decoder
         .get_tag_ascii_string(tiff::tags::Tag::Unknown(crate::make::TEXTURE_FORMAT))
-        .is_ok_and(|text| text.contains("Environment"));
+        .ok()
+        .and_then(|text| match text.trim_end_matches('\0') {
+            "LatLong Environment" => Some(Envmap::LatLong),
+            "CubeFace Environment" => Some(Envmap::Cube),
+            _ => None,
+        });
     let shadow = matrix_tag(&mut decoder, crate::make::WORLD_TO_CAMERA)
         .zip(matrix_tag(&mut decoder, crate::make::WORLD_TO_SCREEN))
         .map(|(camera, screen)| [camera, screen]);
@@ -158,7 +172,7 @@ fn tiff_image(path: &Path) -> Result<Image, String> {
     };
     let mut image = sized(width as usize, height as usize, channels, data)?;
     (image.wrap, image.depth, image.shadow) = (wrap, depth, shadow);
-    image.environment = environment;
+    image.envmap = envmap;
     Ok(image)
 }
 
@@ -219,11 +233,15 @@ fn exr_image(path: &Path) -> Result<Image, String> {
         .find_map(|other| other.get(&exr::meta::attribute::Text::from("wrapmodes")))
         .and_then(text)
         .and_then(|t| wrap_modes(&t));
-    let environment = [&layer.attributes.other, &image.attributes.other]
-        .iter()
-        .any(|other| other.contains_key(&exr::meta::attribute::Text::from("envmap")));
+    let envmap = match layer.attributes.environment_map {
+        Some(exr::meta::attribute::EnvironmentMap::LatitudeLongitude) => Some(Envmap::LatLong),
+        Some(exr::meta::attribute::EnvironmentMap::Cube) => {
+            return Err("OpenEXR's cube-face environment maps are not read yet (a TIFF cube map made by MakeCubeFaceEnvironment or `chiaro txmake -envcube` is)".to_owned())
+        }
+        None => None,
+    };
     let mut image = sized(width, height, channels, data)?;
-    (image.wrap, image.environment) = (wrap, environment);
+    (image.wrap, image.envmap) = (wrap, envmap);
     Ok(image)
 }
 

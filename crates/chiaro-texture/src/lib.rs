@@ -4,7 +4,8 @@
 //! (`MipMap`) read by trilinear probes spread along the footprint's longer axis
 //! (`MipMap::filtered`), so a surface seen at a grazing angle is blurred along the
 //! direction it recedes in and kept sharp across it; an environment map is such a texture
-//! laid out by latitude and longitude (`latlong`); a shadow map is a depth picture with its
+//! laid out by latitude and longitude (`latlong`), or six such on a cube's faces (`cube`),
+//! as the file says (`Environment`); a shadow map is a depth picture with its
 //! camera's matrices, read by percentage-closer filtering (`ShadowMap`), or a deep shadow
 //! map (`deep`), which holds at each texel the light let through as a function of depth,
 //! so transparent and coloured surfaces cast the shadows their opacity says. `make` writes
@@ -14,11 +15,13 @@
 //! works out the footprint from the grid's derivatives, and hands both here. What it does
 //! not do yet: tiles and a cache bounded in memory (a texture is held whole, every level,
 //! as floats, for the world), files' own MIP levels (a `.tx` file's finest level is read
-//! and the others built again) and cube-face environment maps.
+//! and the others built again) and OpenEXR's own cube-face layout.
 
 mod cache;
+pub mod cube;
 mod decode;
 pub mod deep;
+mod environment;
 pub mod latlong;
 mod lookup;
 mod make;
@@ -27,7 +30,8 @@ mod resize;
 mod shadow;
 
 pub use cache::{Files, Textures};
-pub use decode::{read, Depth, Image};
+pub use decode::{read, Depth, Envmap, Image};
+pub use environment::Environment;
 pub use lookup::{Filter, Footprint, Lookup};
 pub use make::{make_latlong, make_shadow, make_texture, WORLD_TO_CAMERA, WORLD_TO_SCREEN};
 pub use mip::{Kind, MipMap, Wrap};

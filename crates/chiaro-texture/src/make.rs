@@ -27,13 +27,13 @@ pub const WORLD_TO_CAMERA: u16 = 33306;
 /// Writes `image` to `to` as a texture that wraps as `wrap` says. Grey with alpha is
 /// refused: the `tiff` crate reads no TIFF of two channels back.
 pub fn make_texture(image: &Image, wrap: [Wrap; 2], to: &Path) -> Result<(), String> {
-    make(image, wrap, "Plain Texture", to)
+    make_kind(image, wrap, "Plain Texture", to)
 }
 
 /// Writes `image`, a latitude-longitude picture (`latlong`), to `to` as an environment
 /// map: periodic across, clamped at the poles.
 pub fn make_latlong(image: &Image, to: &Path) -> Result<(), String> {
-    make(
+    make_kind(
         image,
         [Wrap::Periodic, Wrap::Clamp],
         "LatLong Environment",
@@ -60,7 +60,12 @@ pub fn make_shadow(image: &Image, to: &Path) -> Result<(), String> {
 }
 
 /// A texture file of the kind `format` names (the Pixar tag's words).
-fn make(image: &Image, wrap: [Wrap; 2], format: &str, to: &Path) -> Result<(), String> {
+pub(crate) fn make_kind(
+    image: &Image,
+    wrap: [Wrap; 2],
+    format: &str,
+    to: &Path,
+) -> Result<(), String> {
     let (w, h) = (image.width as u32, image.height as u32);
     let modes = format!("{},{}", wrap[0].name(), wrap[1].name());
     let tags = [format, &modes];

@@ -79,10 +79,10 @@ impl MipMap {
     /// twice, so every texel of the next is a mean of four.
     pub fn new(image: Image, wrap: [Wrap; 2]) -> MipMap {
         let channels = image.channels.max(1);
-        let kind = match (image.shadow, image.environment) {
+        let kind = match (image.shadow, image.envmap) {
             (Some(views), _) => Kind::Shadow(views),
-            (None, true) => Kind::Environment,
-            (None, false) => Kind::Texture,
+            (None, Some(_)) => Kind::Environment,
+            (None, None) => Kind::Texture,
         };
         let mut levels = vec![Level {
             width: image.width.max(1),

@@ -13,9 +13,10 @@ pub struct Args {
     /// PRMan's flags, then the picture and the file to write: `-mode`/`-smode`/`-tmode`
     /// black|clamp|periodic, `-resize` up|down|round|none (and the `-` forms; up by
     /// default), `-filter` box|triangle|gaussian|catmull-rom|mitchell|sinc (of the resize),
-    /// `-byte`/`-short`/`-float`, `-envlatl` (a lat-long environment map), `-shadow` (a
-    /// shadow map of a depth picture Chiaro rendered), `-newer` (only where the picture is
-    /// newer than the file), `-verbose`.
+    /// `-byte`/`-short`/`-float`, `-envlatl` (a lat-long environment map), `-envcube` (a
+    /// cube-face one: six pictures `px nx py ny pz nz` then the file, seen with `-fov`
+    /// degrees, 90 by default), `-shadow` (a shadow map of a depth picture Chiaro
+    /// rendered), `-newer` (only where the pictures are newer than the file), `-verbose`.
     #[arg(trailing_var_arg = true, allow_hyphen_values = true, required = true)]
     words: Vec<String>,
 }
@@ -25,6 +26,7 @@ pub struct Args {
 enum Kind {
     Texture,
     LatLong,
+    Cube,
     Shadow,
 }
 
@@ -36,6 +38,7 @@ struct Request {
     resize: String,
     filter: Resample,
     depth: Option<Depth>,
+    fov: f32,
     newer: bool,
     verbose: bool,
     files: Vec<PathBuf>,
@@ -50,7 +53,6 @@ const UNHEEDED: &[&str] = &[
     "-tfilterwidth",
     "-filterwidth",
     "-format",
-    "-fov",
 ];
 
 /// Reads the words of a command line; what is passed over is said in `notes`.
@@ -61,6 +63,7 @@ fn parse(words: &[String], notes: &mut Vec<String>) -> Result<Request, String> {
         resize: "up".to_owned(),
         filter: Resample::Box,
         depth: None,
+        fov: 90.0,
         newer: false,
         verbose: false,
         files: Vec::new(),
@@ -103,8 +106,12 @@ fn parse(words: &[String], notes: &mut Vec<String>) -> Result<Request, String> {
             "-shadow" => r.kind = Kind::Shadow,
             "-newer" => r.newer = true,
             "-verbose" => r.verbose = true,
-            "-envcube" => {
-                return Err("-envcube (cube-face environment maps) is not made yet".to_owned())
+            "-envcube" => r.kind = Kind::Cube,
+            "-fov" => {
+                let v = value("-fov")?;
+                r.fov = v
+                    .parse()
+                    .map_err(|_| format!("-fov takes a number of degrees, not \"{v}\""))?;
             }
             flag if UNHEEDED.contains(&flag) => {
                 let v = value(flag)?;
@@ -116,28 +123,42 @@ fn parse(words: &[String], notes: &mut Vec<String>) -> Result<Request, String> {
             file => r.files.push(PathBuf::from(file)),
         }
     }
-    if r.files.len() != 2 {
-        return Err(format!(
-            "txmake takes a picture and the file to write, not {} names",
-            r.files.len()
-        ));
+    let (wanted, what) = match r.kind {
+        Kind::Cube => (7, "six pictures (px nx py ny pz nz) and the file to write"),
+        _ => (2, "a picture and the file to write"),
+    };
+    if r.files.len() != wanted {
+        return Err(format!("txmake takes {what}, not {} names", r.files.len()));
     }
     Ok(r)
 }
 
-/// Whether `made` is newer than `from` (so `-newer` leaves it).
-fn up_to_date(from: &Path, made: &Path) -> bool {
+/// Whether `made` is newer than every one of `from` (so `-newer` leaves it).
+fn up_to_date(from: &[PathBuf], made: &Path) -> bool {
     let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-    matches!((modified(from), modified(made)), (Some(a), Some(b)) if b >= a)
+    let Some(made) = modified(made) else {
+        return false;
+    };
+    from.iter().all(|f| modified(f).is_some_and(|m| made >= m))
 }
 
 /// Makes what the request asks for.
 fn make(r: &Request) -> Result<(), String> {
-    let (from, to) = (&r.files[0], &r.files[1]);
-    let mut image = read(from).map_err(|e| format!("cannot read {}: {e}", from.display()))?;
+    let (pictures, to) = r.files.split_at(r.files.len() - 1);
+    let to = &to[0];
+    let read =
+        |from: &PathBuf| read(from).map_err(|e| format!("cannot read {}: {e}", from.display()));
+    if r.kind == Kind::Cube {
+        let faces: Vec<_> = pictures.iter().map(read).collect::<Result<_, _>>()?;
+        let faces: [_; 6] = faces.try_into().map_err(|_| "six faces are needed")?;
+        return chiaro_texture::cube::make_cube(&faces, r.fov, to)
+            .map_err(|e| format!("cannot make {}: {e}", to.display()));
+    }
+    let from = &pictures[0];
+    let mut image = read(from)?;
     let wrap = match r.kind {
         Kind::LatLong => [Wrap::Periodic, Wrap::Clamp],
-        Kind::Texture | Kind::Shadow => r.wrap,
+        Kind::Texture | Kind::Cube | Kind::Shadow => r.wrap,
     };
     if r.kind != Kind::Shadow {
         let size = (
@@ -162,7 +183,7 @@ fn make(r: &Request) -> Result<(), String> {
         }
     }
     let written = match r.kind {
-        Kind::Texture => chiaro_texture::make_texture(&image, wrap, to),
+        Kind::Texture | Kind::Cube => chiaro_texture::make_texture(&image, wrap, to),
         Kind::LatLong => chiaro_texture::make_latlong(&image, to),
         Kind::Shadow => chiaro_texture::make_shadow(&image, to),
     };
@@ -182,16 +203,17 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    if r.newer && up_to_date(&r.files[0], &r.files[1]) {
+    let (pictures, made) = r.files.split_at(r.files.len() - 1);
+    if r.newer && up_to_date(pictures, &made[0]) {
         if r.verbose {
-            eprintln!("txmake: {} is up to date", r.files[1].display());
+            eprintln!("txmake: {} is up to date", made[0].display());
         }
         return ExitCode::SUCCESS;
     }
     match make(&r) {
         Ok(()) => {
             if r.verbose {
-                eprintln!("txmake: wrote {}", r.files[1].display());
+                eprintln!("txmake: wrote {}", made[0].display());
             }
             ExitCode::SUCCESS
         }
@@ -242,7 +264,13 @@ mod tests {
         assert!(err("-frobnicate a b").contains("-frobnicate"));
         assert!(err("-mode").contains("needs a value"));
         assert!(err("a.tif").contains("not 1 names"));
-        assert!(err("-envcube a b c d e f g").contains("not made yet"));
+        assert!(err("-envcube a b c").contains("six pictures"));
+        assert!(err("-fov wide a b").contains("\"wide\""));
+        let cube = parse(&words("-envcube -fov 95 a b c d e f g"), &mut notes).unwrap();
+        assert_eq!(
+            (cube.kind, cube.fov, cube.files.len()),
+            (Kind::Cube, 95.0, 7)
+        );
         assert!(parse(&words("a b"), &mut notes).is_ok());
     }
 }

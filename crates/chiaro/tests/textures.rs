@@ -173,7 +173,9 @@ fn a_texture_made_by_maketx_reads_as_the_image_it_was_made_of() {
 /// places each direction (`testsuite/textures/environment`): a map whose texels hold
 /// their own `s` and `t`, looked up along the direction the spec gives each place, reads
 /// the place back, but at the seam and near the poles (where the footprint spreads across
-/// longitudes). The mirror sphere in `forest.exr` is there to be looked at.
+/// longitudes). A cube-face map made by `MakeCubeFaceEnvironment` of six views of a sphere
+/// coloured by direction reads back each direction. The mirror sphere in `forest.exr` is
+/// there to be looked at.
 #[test]
 fn a_latlong_map_is_read_where_the_spec_places_each_direction() {
     let (out, clean, stderr) = render("environment", "environment");
@@ -199,6 +201,37 @@ fn a_latlong_map_is_read_where_the_spec_places_each_direction() {
     }
     assert!(checked > 2000, "{checked}");
     assert!(out.join("forest.tif").is_file());
+    // cube.tif: the cube map of the direction sphere reads back each direction, on every
+    // face and across their edges, within the blur of a texel of its 32-texel faces.
+    let p = read_float_tiff(&out.join("cube.tif"));
+    let mut worst = 0.0f32;
+    for y in 0..64 {
+        for x in 0..64 {
+            let (s, t) = ((x as f32 + 0.5) / 64.0, (y as f32 + 0.5) / 64.0);
+            let (lon, lat) = (std::f32::consts::TAU * s, std::f32::consts::PI * (0.5 - t));
+            let r = [lon.cos() * lat.cos(), lon.sin() * lat.cos(), lat.sin()];
+            let got = p.px[y * 64 + x];
+            for c in 0..3 {
+                worst = worst.max((got[c] - (r[c] + 1.0) / 2.0).abs());
+            }
+        }
+    }
+    assert!(worst < 0.02, "cube.tif strays {worst} from the directions");
+    // `chiaro txmake -envcube` of the same faces makes the same map.
+    let faces = ["px.tif", "nx.tif", "py.tif", "ny.tif", "pz.tif", "nz.tif"];
+    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
+        .args(["txmake", "-envcube", "-fov", "90"])
+        .args(faces)
+        .arg("txmake.env")
+        .current_dir(&out)
+        .output()
+        .expect("chiaro runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let read = |name: &str| std::fs::read(out.join(name)).unwrap();
+    assert!(
+        read("txmake.env") == read("cube.env"),
+        "txmake.env is not cube.env"
+    );
 }
 
 /// A shadow map rendered by one frame of a file and read by the next
