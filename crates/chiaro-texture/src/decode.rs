@@ -1,7 +1,7 @@
 //! Image files to floats: TIFF (8, 16 and 32-bit integers and floats, strips or tiles),
-//! PNG (8 and 16 bits, palettes expanded) and OpenEXR (half, float and integer channels),
-//! told apart by their first bytes rather than their names, as a `.tx` file is a TIFF or an
-//! EXR. Integer data is taken to [0, 1]; gamma is left to the shader, as PRMan leaves it.
+//! PNG (8 and 16 bits, palettes expanded), OpenEXR (half, float and integer channels), JPEG
+//! (grey, RGB, CMYK made RGB) and Radiance `.hdr` (RGBE), told apart by their first bytes
+//! rather than their names, as a `.tx` file is a TIFF or an EXR. Integer data is taken to [0, 1]; gamma is left to the shader, as PRMan leaves it.
 //! A texture file's own wrap modes come with it: the `wrapmodes` that PRMan's `txmake` and
 //! OpenImageIO's `maketx` write (a TIFF's Pixar tag 33303, an EXR's attribute).
 
@@ -113,9 +113,9 @@ pub fn read(path: &Path) -> Result<Image, String> {
         [b'I', b'I', 42, 0] | [b'M', b'M', 0, 42] => tiff_image(path),
         [0x89, b'P', b'N', b'G'] => png_image(path),
         [0x76, 0x2f, 0x31, 0x01] => exr_image(path),
-        _ => Err(
-            "not a TIFF, PNG or OpenEXR file (JPEG and Radiance files are not read yet)".to_owned(),
-        ),
+        [0xff, 0xd8, 0xff, _] => jpeg_image(path),
+        [b'#', b'?', _, _] => radiance_image(path),
+        _ => Err("not a TIFF, PNG, OpenEXR, JPEG or Radiance file".to_owned()),
     }?;
     if image.width == 0 || image.height == 0 || image.channels == 0 {
         return Err("the image is empty".to_owned());
@@ -174,6 +174,59 @@ fn tiff_image(path: &Path) -> Result<Image, String> {
     (image.wrap, image.depth, image.shadow) = (wrap, depth, shadow);
     image.envmap = envmap;
     Ok(image)
+}
+
+fn jpeg_image(path: &Path) -> Result<Image, String> {
+    use jpeg_decoder::PixelFormat;
+    let file = File::open(path).map_err(|e| e.to_string())?;
+    let mut decoder = jpeg_decoder::Decoder::new(BufReader::new(file));
+    let bytes = decoder.decode().map_err(|e| e.to_string())?;
+    let info = decoder.info().ok_or("the JPEG says nothing of its size")?;
+    let (width, height) = (usize::from(info.width), usize::from(info.height));
+    let byte = |b: &u8| f32::from(*b) / 255.0;
+    let (channels, data, depth): (usize, Vec<f32>, Depth) = match info.pixel_format {
+        PixelFormat::L8 => (1, bytes.iter().map(byte).collect(), Depth::Byte),
+        PixelFormat::L16 => (
+            1,
+            bytes
+                .chunks_exact(2)
+                .map(|w| f32::from(u16::from_be_bytes([w[0], w[1]])) / 65535.0)
+                .collect(),
+            Depth::Word,
+        ),
+        PixelFormat::RGB24 => (3, bytes.iter().map(byte).collect(), Depth::Byte),
+        // Adobe's CMYK JPEGs hold the inks inverted: each channel is already 1 - ink.
+        PixelFormat::CMYK32 => (
+            3,
+            bytes
+                .chunks_exact(4)
+                .flat_map(|p| {
+                    let k = byte(&p[3]);
+                    [byte(&p[0]) * k, byte(&p[1]) * k, byte(&p[2]) * k]
+                })
+                .collect(),
+            Depth::Byte,
+        ),
+    };
+    let mut image = sized(width, height, channels, data)?;
+    image.depth = depth;
+    Ok(image)
+}
+
+/// A Radiance picture (RGBE), read by the `image` crate's decoder (its `hdr` feature only).
+fn radiance_image(path: &Path) -> Result<Image, String> {
+    use image::ImageDecoder;
+    let file = File::open(path).map_err(|e| e.to_string())?;
+    let decoder =
+        image::codecs::hdr::HdrDecoder::new(BufReader::new(file)).map_err(|e| e.to_string())?;
+    let (width, height) = decoder.dimensions();
+    let mut bytes = vec![0u8; decoder.total_bytes() as usize];
+    decoder.read_image(&mut bytes).map_err(|e| e.to_string())?;
+    let data = bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
+        .collect();
+    sized(width as usize, height as usize, 3, data)
 }
 
 fn png_image(path: &Path) -> Result<Image, String> {
@@ -314,7 +367,50 @@ mod tests {
         let path = scratch("note.txt");
         std::fs::write(&path, "hello").unwrap();
         let error = read(&path).unwrap_err();
-        assert!(error.contains("not a TIFF, PNG or OpenEXR"), "{error}");
+        assert!(
+            error.contains("not a TIFF, PNG, OpenEXR, JPEG or Radiance"),
+            "{error}"
+        );
         assert!(read(&scratch("missing.tif")).is_err());
+    }
+
+    /// `testdata/quads.jpg`: 32 × 16, its left half red and its right (0, 0.5, 1), made
+    /// with `oiiotool` at quality 100 (4:2:0, so the colours bleed a little at the middle).
+    #[test]
+    fn a_jpeg_reads_back_its_colours() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("testdata/quads.jpg");
+        let image = read(&path).unwrap();
+        assert_eq!((image.width, image.height, image.channels), (32, 16, 3));
+        assert_eq!(image.depth, Depth::Byte);
+        for y in 0..16 {
+            for (x, want) in [(2, [1.0, 0.0, 0.0]), (29, [0.0, 0.5, 1.0])] {
+                let at = (y * 32 + x) * 3;
+                let got = &image.data[at..at + 3];
+                assert!(
+                    (0..3).all(|c| (got[c] - want[c]).abs() < 4.0 / 255.0),
+                    "({x}, {y}): {got:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_radiance_picture_reads_back_its_rgbe_values() {
+        // 3 × 2, flat (not run-length) RGBE: (1, 0.5, 0.25) is 128, 64, 32 at 2^(129 - 136);
+        // (8, 0, 2) is 128, 0, 32 at 2^(132 - 136).
+        let path = scratch("two.hdr");
+        let mut bytes = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 3\n".to_vec();
+        for k in 0..6 {
+            bytes.extend_from_slice(if k % 2 == 0 {
+                &[128, 64, 32, 129]
+            } else {
+                &[128, 0, 32, 132]
+            });
+        }
+        std::fs::write(&path, bytes).unwrap();
+        let image = read(&path).unwrap();
+        assert_eq!((image.width, image.height, image.channels), (3, 2, 3));
+        assert_eq!(&image.data[..6], &[1.0, 0.5, 0.25, 8.0, 0.0, 2.0]);
+        assert_eq!(image.depth, Depth::Float);
     }
 }
