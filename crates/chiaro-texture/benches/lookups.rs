@@ -2,18 +2,19 @@
 //! 2048² RGB texture (checks and rings, detail at every scale) read along a row of points
 //! with footprints from a texel across (magnified, one bilinear probe) to 64 texels
 //! (minified, trilinear), square and eight times longer than wide (anisotropic: eight
-//! probes).
+//! probes); held as floats (an EXR's) and as bytes (an 8-bit TIFF's, as `MipMap` keeps
+//! it).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
-use chiaro_texture::{Footprint, Image, Lookup, MipMap, Wrap};
+use chiaro_texture::{Depth, Footprint, Image, Lookup, MipMap, Wrap};
 
 /// Lookups per measured batch.
 const BATCH: usize = 100_000;
 
-fn texture() -> MipMap {
+fn texture(depth: Depth) -> MipMap {
     let n = 2048;
-    let image = Image::from_fn(n, n, 3, |x, y| {
+    let mut image = Image::from_fn(n, n, 3, |x, y| {
         let (s, t) = (x as f32 / n as f32, y as f32 / n as f32);
         let checks = ((x / 128 + y / 128) % 2) as f32;
         let rings = 0.5 + 0.5 * (400.0 * ((s - 0.5).hypot(t - 0.5))).sin();
@@ -23,12 +24,19 @@ fn texture() -> MipMap {
             0.9 - 0.6 * checks * rings,
         ]
     });
+    image.depth = depth;
     MipMap::new(image, [Wrap::Periodic; 2])
 }
 
 fn lookups(c: &mut Criterion) {
-    let map = texture();
-    let mut group = c.benchmark_group("texture");
+    for (held, depth) in [("float", Depth::Float), ("byte", Depth::Byte)] {
+        held_as(c, held, depth);
+    }
+}
+
+fn held_as(c: &mut Criterion, held: &str, depth: Depth) {
+    let map = texture(depth);
+    let mut group = c.benchmark_group(format!("texture_{held}"));
     group.sample_size(20);
     group.throughput(Throughput::Elements(BATCH as u64));
     let texel = 1.0 / 2048.0;

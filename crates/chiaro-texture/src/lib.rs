@@ -14,7 +14,7 @@
 //! The crate knows nothing of shading, grids or files' places: the renderer finds the file,
 //! works out the footprint from the grid's derivatives, and hands both here. What it does
 //! not do yet: tiles and a cache bounded in memory (a texture is held whole, every level,
-//! as floats, for the world), files' own MIP levels (a `.tx` file's finest level is read
+//! for the world: at its file's depth, an 8-bit one's smaller levels at 16 bits), files' own MIP levels (a `.tx` file's finest level is read
 //! and the others built again) and OpenEXR's own cube-face layout.
 
 mod cache;

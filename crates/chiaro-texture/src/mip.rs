@@ -2,7 +2,7 @@
 //! down to a texel, each texel the mean of the four beneath it, and bilinear reads of a
 //! level that wrap at its edges as the texture's modes say.
 
-use crate::decode::Image;
+use crate::decode::{Depth, Image};
 use crate::shadow::Matrix;
 
 /// What a lookup outside [0, 1] reads, per axis (`MakeTexture`'s `swrap`, `twrap`).
@@ -48,13 +48,90 @@ impl Wrap {
     }
 }
 
-/// One level: `width × height` texels of `channels` floats, rows top to bottom.
+/// One level: `width × height` texels of `channels` values, rows top to bottom.
 #[derive(Clone, Debug)]
 struct Level {
     width: usize,
     height: usize,
-    data: Vec<f32>,
+    texels: Texels,
 }
+
+/// A level's values at the depth its file held them: a texture of bytes takes a quarter
+/// of the memory it would as floats (a 2048² RGB picture's pyramid, 17 MB, not 67 MB).
+#[derive(Clone, Debug)]
+enum Texels {
+    Byte(Vec<u8>),
+    Word(Vec<u16>),
+    Float(Vec<f32>),
+}
+
+impl Texels {
+    /// Floats (from 0 to 1 for integers) stored at `depth`, rounded to the nearest step.
+    fn stored(data: Vec<f32>, depth: Depth) -> Texels {
+        match depth {
+            Depth::Byte => Texels::Byte(
+                data.iter()
+                    .map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)
+                    .collect(),
+            ),
+            Depth::Word => Texels::Word(
+                data.iter()
+                    .map(|v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16)
+                    .collect(),
+            ),
+            Depth::Float => Texels::Float(data),
+        }
+    }
+}
+
+#[cfg(test)]
+impl Texels {
+    fn value(&self, i: usize) -> f32 {
+        match self {
+            Texels::Byte(d) => d[i].value(),
+            Texels::Word(d) => d[i].value(),
+            Texels::Float(d) => d[i],
+        }
+    }
+}
+
+/// A value as it is stored, read as a float (integers from 0 to 1, as the file's reader
+/// made them: a byte's from a table of `b / 255`, the same floats `decode` gives).
+trait Stored: Copy {
+    fn value(self) -> f32;
+}
+
+impl Stored for u8 {
+    #[inline(always)]
+    fn value(self) -> f32 {
+        BYTES[self as usize]
+    }
+}
+
+impl Stored for u16 {
+    #[inline(always)]
+    fn value(self) -> f32 {
+        f32::from(self) / 65535.0
+    }
+}
+
+impl Stored for f32 {
+    #[inline(always)]
+    fn value(self) -> f32 {
+        self
+    }
+}
+
+/// `b / 255` for every byte.
+static BYTES: [f32; 256] = {
+    let mut t = [0.0f32; 256];
+    let mut b = 0;
+    while b < 256 {
+        t[b] = b as f32 / 255.0;
+        b += 1;
+    }
+    t
+};
 
 /// What a texture's file says it is (`textureinfo()`'s `"type"`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,8 +152,12 @@ pub struct MipMap {
 }
 
 impl MipMap {
-    /// The pyramid of an image. A level of odd size takes its last texel's column or row
-    /// twice, so every texel of the next is a mean of four.
+    /// The pyramid of an image: its own level stored at the image's depth, the smaller ones
+    /// (means, between a byte's steps) at 16 bits where the image has 8, so a checker of
+    /// bytes filters to 0.5 and not to 128 / 255; each made from the floats of the one
+    /// above, so rounding does not gather level by level. A level of odd
+    /// size takes its last texel's column or row twice, so every texel of the next is a
+    /// mean of four.
     pub fn new(image: Image, wrap: [Wrap; 2]) -> MipMap {
         let channels = image.channels.max(1);
         let kind = match (image.shadow, image.envmap) {
@@ -84,13 +165,25 @@ impl MipMap {
             (None, Some(_)) => Kind::Environment,
             (None, None) => Kind::Texture,
         };
-        let mut levels = vec![Level {
-            width: image.width.max(1),
-            height: image.height.max(1),
-            data: image.data,
-        }];
-        while let Some(last) = levels.last().filter(|l| l.width > 1 || l.height > 1) {
-            levels.push(halved(last, channels));
+        let depth = image.depth;
+        let (mut width, mut height) = (image.width.max(1), image.height.max(1));
+        let mut data = image.data;
+        let mut levels = Vec::new();
+        loop {
+            let next = (width > 1 || height > 1).then(|| halved(&data, width, height, channels));
+            let depth = match depth {
+                Depth::Byte if !levels.is_empty() => Depth::Word,
+                other => other,
+            };
+            levels.push(Level {
+                width,
+                height,
+                texels: Texels::stored(data, depth),
+            });
+            let Some((smaller, w, h)) = next else {
+                break;
+            };
+            (data, width, height) = (smaller, w, h);
         }
         MipMap {
             channels,
@@ -157,19 +250,12 @@ impl MipMap {
             (self.wrap[1].place(y0 + 1, l.height), fy),
         ];
         let count = out.len().min(self.channels.saturating_sub(first));
-        for (row, wy) in rows {
-            let Some(row) = row else { continue };
-            for (column, wx) in columns {
-                let Some(column) = column else { continue };
-                let w = weight * wx * wy;
-                if w == 0.0 {
-                    continue;
-                }
-                let at = (row * l.width + column) * self.channels + first;
-                for (o, v) in out[..count].iter_mut().zip(&l.data[at..at + count]) {
-                    *o += w * v;
-                }
-            }
+        let out = &mut out[..count];
+        let texels = (l.width, self.channels, first);
+        match &l.texels {
+            Texels::Byte(data) => blend(data, texels, (rows, columns), weight, out),
+            Texels::Word(data) => blend(data, texels, (rows, columns), weight, out),
+            Texels::Float(data) => blend(data, texels, (rows, columns), weight, out),
         }
     }
 
@@ -200,30 +286,59 @@ impl MipMap {
     }
 }
 
-/// The next level of `l`: half its size (rounded up), each texel the mean of four.
-fn halved(l: &Level, channels: usize) -> Level {
-    let (width, height) = (l.width.div_ceil(2), l.height.div_ceil(2));
-    let mut data = vec![0.0; width * height * channels];
-    for y in 0..height {
-        let rows = [2 * y, (2 * y + 1).min(l.height - 1)];
-        for x in 0..width {
-            let columns = [2 * x, (2 * x + 1).min(l.width - 1)];
-            let out = &mut data[(y * width + x) * channels..][..channels];
+/// A row or column a bilinear read takes (`None`: outside the level, black) and its
+/// weight.
+type Tap = (Option<usize>, f32);
+
+/// Adds to `out` the texels at the rows and columns given (`None`: outside, black), each
+/// weighed by its row's and column's weights times `weight`; a level `width` texels wide
+/// of `channels` values, read from channel `first`.
+#[inline(always)]
+fn blend<T: Stored>(
+    data: &[T],
+    (width, channels, first): (usize, usize, usize),
+    (rows, columns): ([Tap; 2], [Tap; 2]),
+    weight: f32,
+    out: &mut [f32],
+) {
+    let count = out.len();
+    for (row, wy) in rows {
+        let Some(row) = row else { continue };
+        for (column, wx) in columns {
+            let Some(column) = column else { continue };
+            let w = weight * wx * wy;
+            if w == 0.0 {
+                continue;
+            }
+            let at = (row * width + column) * channels + first;
+            for (o, v) in out.iter_mut().zip(&data[at..at + count]) {
+                *o += w * v.value();
+            }
+        }
+    }
+}
+
+/// The next level of a `width × height` one: half its size (rounded up), each texel the
+/// mean of four.
+fn halved(l: &[f32], width: usize, height: usize, channels: usize) -> (Vec<f32>, usize, usize) {
+    let (w, h) = (width.div_ceil(2), height.div_ceil(2));
+    let mut data = vec![0.0; w * h * channels];
+    for y in 0..h {
+        let rows = [2 * y, (2 * y + 1).min(height - 1)];
+        for x in 0..w {
+            let columns = [2 * x, (2 * x + 1).min(width - 1)];
+            let out = &mut data[(y * w + x) * channels..][..channels];
             for r in rows {
                 for c in columns {
-                    let at = (r * l.width + c) * channels;
-                    for (o, v) in out.iter_mut().zip(&l.data[at..at + channels]) {
+                    let at = (r * width + c) * channels;
+                    for (o, v) in out.iter_mut().zip(&l[at..at + channels]) {
                         *o += 0.25 * v;
                     }
                 }
             }
         }
     }
-    Level {
-        width,
-        height,
-        data,
-    }
+    (data, w, h)
 }
 
 #[cfg(test)]
@@ -247,7 +362,10 @@ mod tests {
         let sizes: Vec<(usize, usize)> = m.levels.iter().map(|l| (l.width, l.height)).collect();
         assert_eq!(sizes, [(5, 3), (3, 2), (2, 1), (1, 1)]);
         for l in &m.levels {
-            assert!(l.data.iter().all(|v| (v - 1.0).abs() < 1e-6));
+            let Texels::Float(data) = &l.texels else {
+                panic!("a float picture's levels are floats");
+            };
+            assert!(data.iter().all(|v| (v - 1.0).abs() < 1e-6));
         }
     }
 
@@ -270,6 +388,41 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_byte_gradient_keeps_its_bytes_and_reads_back_within_half_a_step_at_every_level() {
+        let n = 64;
+        let mut image = Image::from_fn(n, n, 1, |x, _| {
+            vec![((x as f32 + 0.5) / n as f32 * 255.0).round() / 255.0]
+        });
+        image.depth = Depth::Byte;
+        let m = MipMap::new(image, [Wrap::Clamp; 2]);
+        assert!(matches!(m.levels[0].texels, Texels::Byte(_)));
+        assert!(m.levels[1..]
+            .iter()
+            .all(|l| matches!(l.texels, Texels::Word(_))));
+        for level in 0..m.levels() {
+            let w = m.levels[level].width as f32;
+            for i in 0..100 {
+                let s = 0.005 + i as f32 / 100.0;
+                if s < 0.5 / w || s > 1.0 - 0.5 / w {
+                    continue;
+                }
+                let mut out = [0.0];
+                m.bilinear(level, [s, 0.5], 1.0, 0, &mut out);
+                assert!(
+                    (out[0] - s).abs() <= 0.5 / 255.0 + 2e-5,
+                    "level {level} at {s}: {}",
+                    out[0]
+                );
+            }
+        }
+        // A byte reads back as the decoder gave it.
+        assert_eq!(
+            Texels::stored(vec![7.0 / 255.0], Depth::Byte).value(0),
+            7.0 / 255.0
+        );
     }
 
     #[test]
