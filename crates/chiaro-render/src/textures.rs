@@ -102,17 +102,20 @@ impl Texturing {
             .clone()
     }
 
-    /// `find`, looking.
+    /// `find`, looking: only files are found (an empty name would find a folder).
     fn look_for(&self, name: &str, path: &[String]) -> Option<PathBuf> {
         let own = Path::new(name);
-        if own.is_absolute() || own.exists() {
-            return own.exists().then(|| own.to_owned());
+        if name.is_empty() {
+            return None;
+        }
+        if own.is_absolute() || own.is_file() {
+            return own.is_file().then(|| own.to_owned());
         }
         std::iter::once(self.made.clone())
             .chain(path.iter().map(PathBuf::from))
             .chain(self.scenes.iter().cloned())
             .map(|folder| folder.join(name))
-            .find(|p| p.exists())
+            .find(|p| p.is_file())
     }
 
     /// What the file `name` means was made into by `make` (cached in `files`), for a call

@@ -368,6 +368,44 @@ fn a_deep_shadow_map_lets_through_what_transparent_surfaces_leave() {
     }
 }
 
+/// `shadowpoint` with its six maps (`testsuite/textures/shadowpoint`), of which the scene
+/// renders two, looking down and towards a wall: each point reads the map of its
+/// direction from the light, so one call of `shadow()` reads two files over one grid. The
+/// floor and the wall are black where the squares in the maps shadow them (2 across,
+/// centred in each view) and, outside that, lit as the same frames with no maps light
+/// them, to the bit; no shadow falls from a map onto what the other looks at.
+#[test]
+fn shadowpoint_reads_the_map_of_each_points_direction() {
+    let (out, clean, stderr) = render("shadowpoint", "shadowpoint");
+    assert!(clean && stderr.is_empty(), "{stderr}");
+    let place = |i: usize| -3.0 + 6.0 * (i as f32 + 0.5) / 64.0;
+    for view in ["floor", "wall"] {
+        let shadowed = read_float_tiff(&out.join(format!("{view}.tif")));
+        let lit = read_float_tiff(&out.join(format!("{view}lit.tif")));
+        let (mut dark, mut same) = (0, 0);
+        for y in 0..64 {
+            for x in 0..64 {
+                let far = place(x).abs().max(place(y).abs());
+                let (got, unshadowed) = (shadowed.px[y * 64 + x], lit.px[y * 64 + x]);
+                if far < 0.85 {
+                    assert!(
+                        got[..3] == [0.0; 3],
+                        "{view} ({x}, {y}): {got:?} in the shadow"
+                    );
+                    dark += 1;
+                } else if far > 1.2 {
+                    assert!(
+                        got == unshadowed && got[0] > 0.0,
+                        "{view} ({x}, {y}): {got:?}, not {unshadowed:?}"
+                    );
+                    same += 1;
+                }
+            }
+        }
+        assert!(dark > 300 && same > 3000, "{view}: {dark} dark, {same} lit");
+    }
+}
+
 /// Someone else's shadow pass (`shared/scenes/rib-corpus`, `yingzm__rayer`'s chapter on
 /// shadows: a `"file" "z"` picture from the light, `MakeShadow`, then `shadowspot`
 /// reading the map): under the sphere the floor is lit by the ambient light alone (0.1 of

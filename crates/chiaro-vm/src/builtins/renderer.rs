@@ -45,7 +45,49 @@ pub(crate) fn by_name(name: &str) -> Option<super::Impl> {
     RENDERER.contains(&name).then_some(ask as super::Impl)
 }
 
+/// Asks the renderer, one name at a time where a string argument varies over the grid (a
+/// light choosing each point's shadow map by the direction to it, as `shadowpoint`
+/// does): each call sees the points that name one file, and only them.
 fn ask(ex: &mut Exec<'_>, import: u32, dst: Option<Reg>, args: &[Reg]) {
+    let named: Vec<Reg> = args
+        .iter()
+        .copied()
+        .filter(|a| {
+            let l = ex.layout(*a);
+            l.base == Base::String && l.varying
+        })
+        .collect();
+    if named.is_empty() {
+        return ask_once(ex, import, dst, args);
+    }
+    let whole = ex.mask.lanes().to_vec();
+    let mut groups: Vec<(Vec<u32>, Vec<bool>)> = Vec::new();
+    for (i, _) in whole.iter().enumerate().filter(|(_, on)| **on) {
+        let key: Vec<u32> = named
+            .iter()
+            .map(|r| ex.src(*r).at(0, i).to_bits())
+            .collect();
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, lanes)) => lanes[i] = true,
+            None => {
+                let mut lanes = vec![false; whole.len()];
+                lanes[i] = true;
+                groups.push((key, lanes));
+            }
+        }
+    }
+    if groups.len() <= 1 {
+        return ask_once(ex, import, dst, args);
+    }
+    for (_, lanes) in &groups {
+        ex.mask.set_lanes(lanes);
+        ask_once(ex, import, dst, args);
+    }
+    ex.mask.set_lanes(&whole);
+}
+
+/// Asks the renderer once, for the points the mask has on.
+fn ask_once(ex: &mut Exec<'_>, import: u32, dst: Option<Reg>, args: &[Reg]) {
     let (answered, result) = with_call(ex, import, dst, args, |services, call| {
         services.renderer_call(call)
     });
@@ -89,14 +131,20 @@ pub(super) fn with_call<T>(
     let import_entry = &ex.shader.program.imports[import as usize];
     let (function, signature) = (import_entry.name.clone(), import_entry.signature.clone());
     let mut result = dst.map(|d| (ex.layout(d), ex.take(d, args)));
+    // Strings are read at the first point the call runs on: one that varies has its value
+    // there for every point of the call (`ask` sees to that).
+    let first = ex.mask.lanes().iter().position(|on| *on).unwrap_or(0);
     let strings: Vec<Option<String>> = args
         .iter()
-        .map(|a| (ex.layout(*a).base == Base::String).then(|| ex.text(*a)))
+        .map(|a| {
+            (ex.layout(*a).base == Base::String)
+                .then(|| ex.strings.text(ex.src(*a).at(0, first)).to_owned())
+        })
         .collect();
     let channels: Vec<u32> = args
         .iter()
         .map(|a| match ex.layout(*a).base {
-            Base::String => ex.strings.get(ex.src(*a).at(0, 0)).channel,
+            Base::String => ex.strings.get(ex.src(*a).at(0, first)).channel,
             _ => 0,
         })
         .collect();
