@@ -723,6 +723,19 @@ impl CallSink for Renderer {
                         ),
                     }
                 }
+                const HEEDED: [&str; 4] = ["bucketsize", "gridsize", "eyesplits", "deepshadowerror"];
+                for p in call.params.iter() {
+                    if !HEEDED.contains(&p.name.as_str()) && self.unheeded.insert(format!("limits:{}", p.name)) {
+                        let why = match p.name.as_str() {
+                            "texturememory" => ": textures are held whole for the world, at their files' depth",
+                            _ => "",
+                        };
+                        ctx.warning(
+                            "REN0061",
+                            format!("`Option \"limits\" \"{}\"` is not used by Chiaro yet{why}", p.name),
+                        );
+                    }
+                }
             }
             Request::Option if text(&a[0]) == "shadow" => {
                 for (name, value) in shader_params(call.params) {
