@@ -123,15 +123,51 @@ pub fn write(
     Ok(vec![write_channels(display, film, &q, &chans, dir, views)?])
 }
 
+/// Where a display named `name` is written in the output folder `dir`, its folder made
+/// where missing; what was done about the name is said in `notes`.
+fn output_path(name: &str, dir: &Path, notes: &mut Vec<String>) -> Result<PathBuf, String> {
+    // Folders are made only inside `dir`: an absolute name whose folder is not on this
+    // machine (a scene exported elsewhere: `Display "//F/book/images/a.tif"`) is written
+    // in `dir` by its file name, rather than a folder being made at the root.
+    let named = Path::new(name);
+    let path = match (named.parent(), named.file_name()) {
+        (Some(folder), Some(file)) if named.is_absolute() && !folder.exists() => {
+            notes.push(format!(
+                "the folder of {name} is not on this machine: {} was written in the output folder",
+                file.to_string_lossy()
+            ));
+            dir.join(file)
+        }
+        _ => dir.join(name),
+    };
+    // A display named into a folder that is not there yet (`Display "renders/0001.tif"`)
+    // gets it, rather than the frame being lost; it is said.
+    if let Some(folder) = path
+        .parent()
+        .filter(|f| !f.as_os_str().is_empty() && !f.exists())
+    {
+        if let Err(e) = std::fs::create_dir_all(folder) {
+            return Err(format!(
+                "cannot make {} for {}: {e}",
+                folder.display(),
+                path.display()
+            ));
+        }
+        notes.push(format!("made the folder {}", folder.display()));
+    }
+    Ok(path)
+}
+
 /// Writes the film's deep texels as a deep shadow map (`chiaro_texture::deep`) with the
-/// camera's `views`.
+/// camera's `views`, where the display's name says, as any display is placed.
 fn write_deep(
     display: &Display,
     film: &Film,
     dir: &Path,
     views: Option<&[chiaro_texture::Matrix; 2]>,
 ) -> Result<Written, String> {
-    let path = dir.join(&display.name);
+    let mut notes = Vec::new();
+    let path = output_path(&display.name, dir, &mut notes)?;
     let views = views.ok_or_else(|| {
         format!(
             "cannot write {}: a deep shadow map needs the frame's camera",
@@ -145,10 +181,7 @@ fn write_deep(
     let result = chiaro_texture::deep::write_deep(&temporary, &texels, views)
         .and_then(|()| std::fs::rename(&temporary, &path).map_err(|e| e.to_string()));
     match result {
-        Ok(()) => Ok(Written {
-            path,
-            notes: Vec::new(),
-        }),
+        Ok(()) => Ok(Written { path, notes }),
         Err(e) => {
             let _ = std::fs::remove_file(&temporary);
             Err(format!("cannot write {}: {e}", path.display()))
@@ -200,36 +233,8 @@ fn write_channels(
             ));
         }
     }
-    // Folders are made only inside `dir`: an absolute name whose folder is not on this
-    // machine (a scene exported elsewhere: `Display "//F/book/images/a.tif"`) is written
-    // in `dir` by its file name, rather than a folder being made at the root.
-    let named = Path::new(&name);
-    let path = match (named.parent(), named.file_name()) {
-        (Some(folder), Some(file)) if named.is_absolute() && !folder.exists() => {
-            notes.push(format!(
-                "the folder of {name} is not on this machine: {} was written in the output folder",
-                file.to_string_lossy()
-            ));
-            dir.join(file)
-        }
-        _ => dir.join(&name),
-    };
+    let path = output_path(&name, dir, &mut notes)?;
     let temporary = path.with_extension("chiaro-partial");
-    // A display named into a folder that is not there yet (`Display "renders/0001.tif"`)
-    // gets it, rather than the frame being lost; it is said.
-    if let Some(folder) = path
-        .parent()
-        .filter(|f| !f.as_os_str().is_empty() && !f.exists())
-    {
-        if let Err(e) = std::fs::create_dir_all(folder) {
-            return Err(format!(
-                "cannot make {} for {}: {e}",
-                folder.display(),
-                path.display()
-            ));
-        }
-        notes.push(format!("made the folder {}", folder.display()));
-    }
     let result = match format {
         // A depth picture carries its camera's matrices, so `MakeShadow` can make a
         // shadow map of it.
