@@ -560,11 +560,12 @@ impl CallSink for Renderer {
                 let args = [0, 1, 2, 3, 4].map(|i| text(&a[i]));
                 let made = crate::textures::Made::Texture([args[2], args[3]]);
                 let (names, filter) = ((&[args[0]][..], args[1]), args[4]);
+                let widths = [float(&a[5]), float(&a[6])];
                 self.textures.make(
                     ctx,
                     made,
                     names,
-                    filter,
+                    (filter, widths),
                     call.params,
                     &self.options.texture_path,
                 );
@@ -575,18 +576,19 @@ impl CallSink for Renderer {
                     ctx,
                     crate::textures::Made::Shadow,
                     names,
-                    "box",
+                    ("box", [1.0; 2]),
                     call.params,
                     &self.options.texture_path,
                 );
             }
             Request::MakeLatLongEnvironment => {
                 let (names, filter) = ((&[text(&a[0])][..], text(&a[1])), text(&a[2]));
+                let widths = [float(&a[3]), float(&a[4])];
                 self.textures.make(
                     ctx,
                     crate::textures::Made::LatLong,
                     names,
-                    filter,
+                    (filter, widths),
                     call.params,
                     &self.options.texture_path,
                 );
@@ -598,7 +600,7 @@ impl CallSink for Renderer {
                     ctx,
                     made,
                     (&faces, text(&a[6])),
-                    text(&a[8]),
+                    (text(&a[8]), [float(&a[9]), float(&a[10])]),
                     call.params,
                     &self.options.texture_path,
                 );

@@ -34,7 +34,8 @@ use std::sync::{Arc, Mutex, PoisonError};
 use chiaro_math::{Matrix4, Point3};
 use chiaro_ri::{Ctx, ParamList};
 use chiaro_texture::{
-    Environment, Files, Filter, Footprint, Image, Kind, Lookup, MipMap, ShadowMap, Textures, Wrap,
+    Environment, Files, Filter, Footprint, Image, Kind, Lookup, MipMap, Resample, ShadowMap,
+    Textures, Wrap,
 };
 use chiaro_vm::{Answer, Grid, Plane, RendererCall, Src};
 
@@ -579,14 +580,16 @@ impl Texturing {
     /// `MakeCubeFaceEnvironment px nx py ny pz nz texture fov filter swidth twidth` and
     /// `MakeShadow picture texture` (a depth picture of Chiaro's, which carries its
     /// camera's matrices): the pictures (found as a texture is) written as what `made` says
-    /// into the output folder. The MIP levels are made when the texture is read, of 2 × 2
-    /// means whatever the filter: a filter other than a box is said to be passed over.
+    /// into the output folder, a texture's and a lat-long map's smaller MIP levels with them,
+    /// made with the request's filter and widths. A cube map's faces get their levels of
+    /// 2 × 2 means when read (apart, so one face's texels never blur into another's): its
+    /// filter is said to be passed over.
     pub(crate) fn make(
         &mut self,
         ctx: &mut Ctx<'_>,
         made: Made<'_>,
         (pictures, texture): (&[&str], &str),
-        filter: &str,
+        (filter, widths): (&str, [f32; 2]),
         params: &ParamList,
         path: &[String],
     ) {
@@ -608,12 +611,32 @@ impl Texturing {
             })),
             Made::LatLong | Made::Cube(_) | Made::Shadow => None,
         };
-        if filter != "box" {
-            ctx.warning(
-                "REN0072",
-                format!("`{request}` makes its MIP levels of 2 × 2 means: the filter \"{filter}\" is passed over"),
-            );
-        }
+        let kind = match filter {
+            "separable-catmull-rom" => Some(Resample::CatmullRom),
+            "lanczos" => Some(Resample::Sinc),
+            other => Resample::named(other),
+        };
+        let levels = match (&made, kind) {
+            (Made::Cube(_), _) if filter != "box" => {
+                ctx.warning(
+                    "REN0072",
+                    format!("`{request}` makes each face's MIP levels of 2 × 2 means when it is read: the filter \"{filter}\" is passed over"),
+                );
+                None
+            }
+            (_, Some(kind)) => Some(kind),
+            (_, None) => {
+                ctx.warning(
+                    "REN0072",
+                    format!("`{request}` knows the filters box, triangle, gaussian, catmull-rom, mitchell and sinc, not \"{filter}\": gaussian is used"),
+                );
+                Some(Resample::Gaussian)
+            }
+        };
+        let level_filter = levels.map(|kind| {
+            let widths = widths.map(|w| if w > 0.0 { w } else { kind.natural_width() });
+            (kind, widths)
+        });
         for p in params.iter() {
             ctx.warning(
                 "REN0072",
@@ -645,15 +668,22 @@ impl Texturing {
             })
             .collect();
         let written = images.and_then(|images| match (&made, wrap, images.as_slice()) {
-            (Made::Texture(_), Some(wrap), [image]) => {
-                chiaro_texture::make_texture(image, wrap, &to)
-            }
+            (Made::Texture(_), Some(wrap), [image]) => chiaro_texture::make_texture(
+                image,
+                wrap,
+                level_filter.unwrap_or((Resample::Box, [1.0; 2])),
+                &to,
+            ),
             (Made::Shadow, _, [image]) => chiaro_texture::make_shadow(image, &to),
             (Made::Cube(fov), _, faces) => {
                 let faces: &[Image; 6] = faces.try_into().map_err(|_| "six faces are needed")?;
                 chiaro_texture::cube::make_cube(faces, *fov, &to)
             }
-            (_, _, [image]) => chiaro_texture::make_latlong(image, &to),
+            (_, _, [image]) => chiaro_texture::make_latlong(
+                image,
+                level_filter.unwrap_or((Resample::Box, [1.0; 2])),
+                &to,
+            ),
             _ => Err(format!("{request} takes one picture")),
         });
         match written {

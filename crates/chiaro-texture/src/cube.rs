@@ -199,7 +199,7 @@ fn bilinear(image: &Image, x: f32, y: f32, out: &mut [f32]) {
 /// Writes six faces as a cube-face environment map.
 pub fn make_cube(faces: &[Image; 6], fov: f32, to: &Path) -> Result<(), String> {
     let image = layout(faces, fov)?;
-    crate::make::make_kind(&image, [Wrap::Clamp; 2], "CubeFace Environment", to)
+    crate::make::make_kind(&image, [Wrap::Clamp; 2], "CubeFace Environment", None, to)
 }
 
 #[cfg(test)]

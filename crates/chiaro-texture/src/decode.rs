@@ -28,6 +28,9 @@ pub struct Image {
     /// The environment map the file says it is (`txmake`'s and `maketx`'s TIFF tag 33302,
     /// `"LatLong Environment"` or `"CubeFace Environment"`; an EXR's `envmap`).
     pub envmap: Option<Envmap>,
+    /// The file's own smaller MIP levels, each half the one before (rounded either way):
+    /// a TIFF's later directories, as `txmake`, `maketx` and Chiaro's `Make...` write them.
+    pub levels: Vec<Image>,
 }
 
 /// How an environment map lays out its directions.
@@ -62,6 +65,7 @@ impl Image {
             wrap: None,
             shadow: None,
             envmap: None,
+            levels: Vec::new(),
         }
     }
 
@@ -124,18 +128,19 @@ pub fn read(path: &Path) -> Result<Image, String> {
 }
 
 fn tiff_image(path: &Path) -> Result<Image, String> {
-    use tiff::decoder::{Decoder, DecodingResult};
+    use tiff::decoder::Decoder;
     use tiff::ColorType;
     let file = File::open(path).map_err(|e| e.to_string())?;
     let mut decoder = Decoder::new(BufReader::new(file)).map_err(|e| e.to_string())?;
     let (width, height) = decoder.dimensions().map_err(|e| e.to_string())?;
-    let channels = match decoder.colortype().map_err(|e| e.to_string())? {
-        ColorType::Gray(_) => 1,
-        ColorType::GrayA(_) => 2,
-        ColorType::RGB(_) => 3,
-        ColorType::RGBA(_) => 4,
-        other => return Err(format!("TIFF colour type {other:?} is not read")),
+    let channels_of = |colour: ColorType| match colour {
+        ColorType::Gray(_) => Ok(1),
+        ColorType::GrayA(_) => Ok(2),
+        ColorType::RGB(_) => Ok(3),
+        ColorType::RGBA(_) => Ok(4),
+        other => Err(format!("TIFF colour type {other:?} is not read")),
     };
+    let channels = channels_of(decoder.colortype().map_err(|e| e.to_string())?)?;
     let wrap = decoder
         .get_tag_ascii_string(tiff::tags::Tag::Unknown(crate::make::WRAP_MODES))
         .ok()
@@ -151,7 +156,38 @@ fn tiff_image(path: &Path) -> Result<Image, String> {
     let shadow = matrix_tag(&mut decoder, crate::make::WORLD_TO_CAMERA)
         .zip(matrix_tag(&mut decoder, crate::make::WORLD_TO_SCREEN))
         .map(|(camera, screen)| [camera, screen]);
-    let (data, depth): (Vec<f32>, Depth) = match decoder.read_image().map_err(|e| e.to_string())? {
+    let (data, depth) = floats(decoder.read_image().map_err(|e| e.to_string())?)?;
+    let mut image = sized(width as usize, height as usize, channels, data)?;
+    (image.wrap, image.depth, image.shadow) = (wrap, depth, shadow);
+    image.envmap = envmap;
+    // The smaller levels that follow, while each is half the last and of its channels.
+    let halves = |n: u32, m: u32| m == n.div_ceil(2) || m == (n / 2).max(1);
+    let (mut w, mut h) = (width, height);
+    while (w > 1 || h > 1) && decoder.more_images() && decoder.next_image().is_ok() {
+        let Ok((nw, nh)) = decoder.dimensions() else {
+            break;
+        };
+        let kind = decoder.colortype().ok().map(channels_of);
+        if !(halves(w, nw) && halves(h, nh)) || kind != Some(Ok(channels)) {
+            break;
+        }
+        let Some((data, depth)) = decoder.read_image().ok().and_then(|r| floats(r).ok()) else {
+            break;
+        };
+        let Ok(mut level) = sized(nw as usize, nh as usize, channels, data) else {
+            break;
+        };
+        level.depth = depth;
+        image.levels.push(level);
+        (w, h) = (nw, nh);
+    }
+    Ok(image)
+}
+
+/// A TIFF's samples as floats (integers from 0 to 1), and the depth they were held at.
+fn floats(result: tiff::decoder::DecodingResult) -> Result<(Vec<f32>, Depth), String> {
+    use tiff::decoder::DecodingResult;
+    Ok(match result {
         DecodingResult::U8(v) => (
             v.iter().map(|x| f32::from(*x) / 255.0).collect(),
             Depth::Byte,
@@ -169,11 +205,7 @@ fn tiff_image(path: &Path) -> Result<Image, String> {
         DecodingResult::F32(v) => (v, Depth::Float),
         DecodingResult::F64(v) => (v.iter().map(|x| *x as f32).collect(), Depth::Float),
         _ => return Err("TIFF sample format is not read (signed or 64-bit integers)".to_owned()),
-    };
-    let mut image = sized(width as usize, height as usize, channels, data)?;
-    (image.wrap, image.depth, image.shadow) = (wrap, depth, shadow);
-    image.envmap = envmap;
-    Ok(image)
+    })
 }
 
 fn jpeg_image(path: &Path) -> Result<Image, String> {

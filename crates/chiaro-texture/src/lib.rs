@@ -14,8 +14,9 @@
 //! The crate knows nothing of shading, grids or files' places: the renderer finds the file,
 //! works out the footprint from the grid's derivatives, and hands both here. What it does
 //! not do yet: tiles and a cache bounded in memory (a texture is held whole, every level,
-//! for the world: at its file's depth, an 8-bit one's smaller levels at 16 bits), files' own MIP levels (a `.tx` file's finest level is read
-//! and the others built again) and OpenEXR's own cube-face layout.
+//! for the world: at its file's depth, an 8-bit one's smaller levels at 16 bits) and
+//! OpenEXR's own cube-face layout. A TIFF's own smaller levels are read with it, and
+//! the textures `make` writes carry theirs, made with the request's filter (`resize`).
 
 mod cache;
 pub mod cube;
@@ -33,7 +34,9 @@ pub use cache::{Files, Textures};
 pub use decode::{read, Depth, Envmap, Image};
 pub use environment::Environment;
 pub use lookup::{Filter, Footprint, Lookup};
-pub use make::{make_latlong, make_shadow, make_texture, WORLD_TO_CAMERA, WORLD_TO_SCREEN};
+pub use make::{
+    make_latlong, make_shadow, make_texture, LevelFilter, WORLD_TO_CAMERA, WORLD_TO_SCREEN,
+};
 pub use mip::{Kind, MipMap, Wrap};
-pub use resize::{resize, resized, Resample};
+pub use resize::{resize, resize_scaled, resized, Resample};
 pub use shadow::{is_deep, Matrix, ShadowMap};

@@ -157,8 +157,9 @@ impl MipMap {
     /// bytes filters to 0.5 and not to 128 / 255; each made from the floats of the one
     /// above, so rounding does not gather level by level. A level of odd
     /// size takes its last texel's column or row twice, so every texel of the next is a
-    /// mean of four.
-    pub fn new(image: Image, wrap: [Wrap; 2]) -> MipMap {
+    /// mean of four. Where the file has its own smaller levels (made with its maker's
+    /// filter), they are taken as long as each is half the last.
+    pub fn new(mut image: Image, wrap: [Wrap; 2]) -> MipMap {
         let channels = image.channels.max(1);
         let kind = match (image.shadow, image.envmap) {
             (Some(views), _) => Kind::Shadow(views),
@@ -169,8 +170,22 @@ impl MipMap {
         let (mut width, mut height) = (image.width.max(1), image.height.max(1));
         let mut data = image.data;
         let mut levels = Vec::new();
+        let mut given = std::mem::take(&mut image.levels).into_iter();
+        let halves = |n: usize, m: usize| m == n.div_ceil(2) || m == (n / 2).max(1);
         loop {
-            let next = (width > 1 || height > 1).then(|| halved(&data, width, height, channels));
+            let next = (width > 1 || height > 1).then(|| match given.next() {
+                Some(l)
+                    if l.channels == channels
+                        && halves(width, l.width)
+                        && halves(height, l.height) =>
+                {
+                    (l.data, l.width, l.height)
+                }
+                _ => {
+                    given = Vec::new().into_iter();
+                    halved(&data, width, height, channels)
+                }
+            });
             let depth = match depth {
                 Depth::Byte if !levels.is_empty() => Depth::Word,
                 other => other,
@@ -320,7 +335,12 @@ fn blend<T: Stored>(
 
 /// The next level of a `width × height` one: half its size (rounded up), each texel the
 /// mean of four.
-fn halved(l: &[f32], width: usize, height: usize, channels: usize) -> (Vec<f32>, usize, usize) {
+pub(crate) fn halved(
+    l: &[f32],
+    width: usize,
+    height: usize,
+    channels: usize,
+) -> (Vec<f32>, usize, usize) {
     let (w, h) = (width.div_ceil(2), height.div_ceil(2));
     let mut data = vec![0.0; w * h * channels];
     for y in 0..h {
@@ -423,6 +443,22 @@ mod tests {
             Texels::stored(vec![7.0 / 255.0], Depth::Byte).value(0),
             7.0 / 255.0
         );
+    }
+
+    #[test]
+    fn a_files_own_levels_are_taken_while_each_halves_the_last() {
+        let mut image = Image::from_fn(8, 8, 1, |_, _| vec![1.0]);
+        let level = |n: usize, v: f32| Image::from_fn(n, n, 1, move |_, _| vec![v]);
+        // 4 × 4 then 2 × 2 are its own; a 3 × 3 after them is no half and is left.
+        image.levels = vec![level(4, 0.25), level(2, 0.5), level(3, 0.75)];
+        let m = MipMap::new(image, [Wrap::Clamp; 2]);
+        let read = |k: usize| {
+            let mut out = [0.0];
+            m.bilinear(k, [0.5, 0.5], 1.0, 0, &mut out);
+            out[0]
+        };
+        assert_eq!([read(0), read(1), read(2), read(3)], [1.0, 0.25, 0.5, 0.5]);
+        assert_eq!(m.levels(), 4);
     }
 
     #[test]

@@ -4,6 +4,8 @@
 //! rather than point-sampled. Outside the picture the texels are found as its wrap modes
 //! say.
 
+use rayon::prelude::*;
+
 use crate::decode::Image;
 use crate::mip::Wrap;
 
@@ -31,6 +33,18 @@ impl Resample {
             "sinc" | "lanczos3" | "lanczos" => Resample::Sinc,
             _ => return None,
         })
+    }
+
+    /// The filter's width (twice its reach) as the RI spec's filter of its name is given
+    /// it where it has the shape `weight` draws: `MakeTexture "gaussian" 2 2` is `weight`
+    /// itself, `"gaussian" 4 4` it stretched twice.
+    pub fn natural_width(self) -> f32 {
+        match self {
+            Resample::Box => 1.0,
+            Resample::Triangle | Resample::Gaussian => 2.0,
+            Resample::CatmullRom | Resample::Mitchell => 4.0,
+            Resample::Sinc => 6.0,
+        }
     }
 
     /// How far the filter reaches, in texels of the output at one texel a texel.
@@ -85,52 +99,83 @@ fn cubic(x: f32, b: f32, c: f32) -> f32 {
 }
 
 /// `image` resampled to `width × height` with `filter`, wrapping as `wrap` says.
-pub fn resize(
+pub fn resize(image: &Image, size: (usize, usize), filter: Resample, wrap: [Wrap; 2]) -> Image {
+    resize_scaled(image, size, (filter, [1.0; 2]), wrap)
+}
+
+/// `resize` with the filter stretched `scale` times across and down (a filter width over
+/// its `natural_width`).
+pub fn resize_scaled(
     image: &Image,
     (width, height): (usize, usize),
-    filter: Resample,
+    (filter, scale): (Resample, [f32; 2]),
     wrap: [Wrap; 2],
 ) -> Image {
     let c = image.channels;
-    let across = axis(image.width, width, filter, wrap[0]);
+    let across = axis(image.width, width, (filter, scale[0]), wrap[0]);
     let mut wide = vec![0.0f32; width * image.height * c];
-    for y in 0..image.height {
+    let line = (width * c).max(1);
+    wide.par_chunks_mut(line).enumerate().for_each(|(y, out)| {
         let row = &image.data[y * image.width * c..(y + 1) * image.width * c];
-        for (x, taps) in across.iter().enumerate() {
-            let out = &mut wide[(y * width + x) * c..(y * width + x + 1) * c];
-            for &(i, w) in taps {
-                for (o, v) in out.iter_mut().zip(&row[i * c..(i + 1) * c]) {
-                    *o += w * v;
+        match c {
+            1 => row_across::<1>(row, &across, out),
+            3 => row_across::<3>(row, &across, out),
+            4 => row_across::<4>(row, &across, out),
+            _ => {
+                for (texel, taps) in out.chunks_exact_mut(c).zip(&across) {
+                    for &(i, w) in taps {
+                        for (o, v) in texel.iter_mut().zip(&row[i * c..(i + 1) * c]) {
+                            *o += w * v;
+                        }
+                    }
                 }
             }
         }
-    }
-    let down = axis(image.height, height, filter, wrap[1]);
+    });
+    let down = axis(image.height, height, (filter, scale[1]), wrap[1]);
     let mut data = vec![0.0f32; width * height * c];
-    for (y, taps) in down.iter().enumerate() {
-        let out = &mut data[y * width * c..(y + 1) * width * c];
+    data.par_chunks_mut(line)
+        .zip(&down)
+        .for_each(|(out, taps)| {
+            for &(i, w) in taps {
+                for (o, v) in out.iter_mut().zip(&wide[i * line..(i + 1) * line]) {
+                    *o += w * v;
+                }
+            }
+        });
+    // The picture's other facts, not its texels (nor its file's own levels, which are of
+    // its old size).
+    let mut resized = Image::new(width, height, c, data);
+    (resized.depth, resized.wrap) = (image.depth, image.wrap);
+    (resized.shadow, resized.envmap) = (image.shadow, image.envmap);
+    resized
+}
+
+/// One row resampled across, `C` channels a texel (a fixed count, so a texel's channels
+/// are one small array the compiler keeps in registers).
+fn row_across<const C: usize>(row: &[f32], across: &[Vec<(usize, f32)>], out: &mut [f32]) {
+    for (texel, taps) in out.chunks_exact_mut(C).zip(across) {
+        let mut sum = [0.0f32; C];
         for &(i, w) in taps {
-            for (o, v) in out
-                .iter_mut()
-                .zip(&wide[i * width * c..(i + 1) * width * c])
-            {
-                *o += w * v;
+            let v: &[f32; C] = row[i * C..(i + 1) * C].try_into().expect("C values");
+            for k in 0..C {
+                sum[k] += w * v[k];
             }
         }
-    }
-    Image {
-        width,
-        height,
-        data,
-        ..image.clone()
+        texel.copy_from_slice(&sum);
     }
 }
 
 /// For each of `to` output texels along an axis of `from`, the source texels it weighs and
 /// their weights (summing to 1).
-fn axis(from: usize, to: usize, filter: Resample, wrap: Wrap) -> Vec<Vec<(usize, f32)>> {
+fn axis(
+    from: usize,
+    to: usize,
+    (filter, widen): (Resample, f32),
+    wrap: Wrap,
+) -> Vec<Vec<(usize, f32)>> {
     let scale = from as f32 / to as f32;
-    let stretch = scale.max(1.0);
+    let stretch = scale.max(1.0) * widen.max(1e-3);
     let reach = filter.radius() * stretch;
     (0..to)
         .map(|x| {

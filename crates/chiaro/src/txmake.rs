@@ -6,13 +6,14 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use chiaro_texture::{read, resize, resized, Depth, Resample, Wrap};
+use chiaro_texture::{read, resize_scaled, resized, Depth, Resample, Wrap};
 
 #[derive(clap::Args)]
 pub struct Args {
     /// PRMan's flags, then the picture and the file to write: `-mode`/`-smode`/`-tmode`
     /// black|clamp|periodic, `-resize` up|down|round|none (and the `-` forms; up by
-    /// default), `-filter` box|triangle|gaussian|catmull-rom|mitchell|sinc (of the resize),
+    /// default), `-filter` box|triangle|gaussian|catmull-rom|mitchell|sinc (of the resize
+    /// and the MIP levels; `-sfilterwidth`/`-tfilterwidth`/`-filterwidth` its widths),
     /// `-byte`/`-short`/`-float`, `-envlatl` (a lat-long environment map), `-envcube` (a
     /// cube-face one: six pictures `px nx py ny pz nz` then the file, seen with `-fov`
     /// degrees, 90 by default), `-shadow` (a shadow map of a depth picture Chiaro
@@ -38,6 +39,8 @@ struct Request {
     resize: String,
     filter: Resample,
     depth: Option<Depth>,
+    /// The filter's widths across and down (its own where not given).
+    widths: [Option<f32>; 2],
     fov: f32,
     newer: bool,
     verbose: bool,
@@ -46,14 +49,7 @@ struct Request {
 
 /// PRMan flags that take a value and that Chiaro reads but does not heed: said, then
 /// passed over with their value.
-const UNHEEDED: &[&str] = &[
-    "-compression",
-    "-pattern",
-    "-sfilterwidth",
-    "-tfilterwidth",
-    "-filterwidth",
-    "-format",
-];
+const UNHEEDED: &[&str] = &["-compression", "-pattern", "-format"];
 
 /// Reads the words of a command line; what is passed over is said in `notes`.
 fn parse(words: &[String], notes: &mut Vec<String>) -> Result<Request, String> {
@@ -63,6 +59,7 @@ fn parse(words: &[String], notes: &mut Vec<String>) -> Result<Request, String> {
         resize: "up".to_owned(),
         filter: Resample::Box,
         depth: None,
+        widths: [None; 2],
         fov: 90.0,
         newer: false,
         verbose: false,
@@ -107,6 +104,20 @@ fn parse(words: &[String], notes: &mut Vec<String>) -> Result<Request, String> {
             "-newer" => r.newer = true,
             "-verbose" => r.verbose = true,
             "-envcube" => r.kind = Kind::Cube,
+            "-sfilterwidth" | "-tfilterwidth" | "-filterwidth" => {
+                let flag = word.as_str();
+                let v = value(flag)?;
+                let width: f32 = v
+                    .parse()
+                    .ok()
+                    .filter(|w: &f32| *w > 0.0)
+                    .ok_or_else(|| format!("{flag} takes a width above 0, not \"{v}\""))?;
+                match flag {
+                    "-sfilterwidth" => r.widths[0] = Some(width),
+                    "-tfilterwidth" => r.widths[1] = Some(width),
+                    _ => r.widths = [Some(width); 2],
+                }
+            }
             "-fov" => {
                 let v = value("-fov")?;
                 r.fov = v
@@ -160,6 +171,8 @@ fn make(r: &Request) -> Result<(), String> {
         Kind::LatLong => [Wrap::Periodic, Wrap::Clamp],
         Kind::Texture | Kind::Cube | Kind::Shadow => r.wrap,
     };
+    let widths = r.widths.map(|w| w.unwrap_or(r.filter.natural_width()));
+    let scale = widths.map(|w| w / r.filter.natural_width());
     if r.kind != Kind::Shadow {
         let size = (
             resized(&r.resize, image.width).unwrap_or(image.width),
@@ -176,15 +189,17 @@ fn make(r: &Request) -> Result<(), String> {
                     size.1
                 );
             }
-            image = resize(&image, size, r.filter, wrap);
+            image = resize_scaled(&image, size, (r.filter, scale), wrap);
         }
         if let Some(depth) = r.depth {
             image.depth = depth;
         }
     }
     let written = match r.kind {
-        Kind::Texture | Kind::Cube => chiaro_texture::make_texture(&image, wrap, to),
-        Kind::LatLong => chiaro_texture::make_latlong(&image, to),
+        Kind::Texture | Kind::Cube => {
+            chiaro_texture::make_texture(&image, wrap, (r.filter, widths), to)
+        }
+        Kind::LatLong => chiaro_texture::make_latlong(&image, (r.filter, widths), to),
         Kind::Shadow => chiaro_texture::make_shadow(&image, to),
     };
     written.map_err(|e| format!("cannot make {} of {}: {e}", to.display(), from.display()))

@@ -140,8 +140,11 @@ fn a_checker_is_sharp_above_a_pixel_and_its_mean_below() {
 }
 
 /// A `.tx` file that OpenImageIO's `maketx` makes of the checker (tiled, compressed, with
-/// its MIP levels and wrap modes) renders the same bits as the checker's PNG. Skipped,
-/// saying so, where `maketx` is not installed (`pip install openimageio`).
+/// its MIP levels and wrap modes) renders as the checker's PNG: the same bits where the
+/// finest level is read (`coarse.tif`), and within a byte's step where its own smaller
+/// levels are (`fine.tif`: `maketx` stores their means as bytes, 128 / 255 where the
+/// pyramid Chiaro builds of the PNG holds 0.5). Skipped, saying so, where `maketx` is not
+/// installed (`pip install openimageio`).
 #[test]
 fn a_texture_made_by_maketx_reads_as_the_image_it_was_made_of() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testsuite/textures/checker");
@@ -163,9 +166,17 @@ fn a_texture_made_by_maketx_reads_as_the_image_it_was_made_of() {
     std::fs::write(out.join("scene.rib"), rib).unwrap();
     let (_, stderr) = render_file(&dir, &out.join("scene.rib"), &out);
     assert_eq!(stderr.matches("error").count(), 1, "{stderr}");
-    for picture in ["coarse.tif", "fine.tif"] {
-        let read = |folder: &Path| std::fs::read(folder.join(picture)).unwrap();
-        assert!(read(&png) == read(&out), "{picture}");
+    let read = |folder: &Path| std::fs::read(folder.join("coarse.tif")).unwrap();
+    assert!(read(&png) == read(&out), "coarse.tif");
+    let (ours, theirs) = (
+        read_float_tiff(&png.join("fine.tif")),
+        read_float_tiff(&out.join("fine.tif")),
+    );
+    for (a, b) in ours.px.iter().zip(&theirs.px) {
+        assert!(
+            (0..4).all(|c| (a[c] - b[c]).abs() <= 1.0 / 255.0),
+            "fine.tif: {a:?} {b:?}"
+        );
     }
 }
 
