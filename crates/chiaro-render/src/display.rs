@@ -178,12 +178,22 @@ fn write_deep(
     let texels = film.deep.as_ref().unwrap_or(&empty);
     let texels = chiaro_texture::deep::DeepTexels::new(film.width, film.height, texels);
     let temporary = path.with_extension("chiaro-partial");
-    let result = chiaro_texture::deep::write_deep(&temporary, &texels, views)
-        .and_then(|()| std::fs::rename(&temporary, &path).map_err(|e| e.to_string()));
-    match result {
+    let result = chiaro_texture::deep::write_deep(&temporary, &texels, views);
+    finish(result, &temporary, path, notes)
+}
+
+/// A display written to `temporary` renamed to its `path` once whole; where writing or
+/// renaming failed, the partial file is removed and the failure said.
+fn finish(
+    result: Result<(), String>,
+    temporary: &Path,
+    path: PathBuf,
+    notes: Vec<String>,
+) -> Result<Written, String> {
+    match result.and_then(|()| std::fs::rename(temporary, &path).map_err(|e| e.to_string())) {
         Ok(()) => Ok(Written { path, notes }),
         Err(e) => {
-            let _ = std::fs::remove_file(&temporary);
+            let _ = std::fs::remove_file(temporary);
             Err(format!("cannot write {}: {e}", path.display()))
         }
     }
@@ -261,13 +271,7 @@ fn write_channels(
             write_exr(&temporary, film, chans, half)
         }
     };
-    match result.and_then(|_| std::fs::rename(&temporary, &path).map_err(|e| e.to_string())) {
-        Ok(()) => Ok(Written { path, notes }),
-        Err(e) => {
-            let _ = std::fs::remove_file(&temporary);
-            Err(format!("cannot write {}: {e}", path.display()))
-        }
-    }
+    finish(result.map(|_| ()), &temporary, path, notes)
 }
 
 /// The film's values in `chans`, quantized, row by row.

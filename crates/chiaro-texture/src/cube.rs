@@ -69,10 +69,6 @@ impl CubeMap {
         });
         Ok(CubeMap { faces })
     }
-
-    pub fn channels(&self) -> usize {
-        self.faces[0].channels()
-    }
 }
 
 /// The face a direction points at and its place there, if it is a direction.
@@ -155,45 +151,21 @@ pub fn layout(faces: &[Image; 6], fov: f32) -> Result<Image, String> {
     let shrink = 1.0 / (fov.to_radians() * 0.5).tan();
     let mut data = vec![0.0f32; 6 * n * n * c];
     let width = 3 * n;
+    // Where texel `i` of a 90° face lies on the given face, in its `s` or `t`.
+    let to = |i: usize| (((i as f32 + 0.5) / n as f32 * 2.0 - 1.0) * shrink + 1.0) * 0.5;
     for (f, face) in faces.iter().enumerate() {
         let (x0, y0) = ((f % 3) * n, (f / 3) * n);
+        let face = MipMap::new(face.clone(), [Wrap::Clamp; 2]);
         for y in 0..n {
             for x in 0..n {
-                let to = |i: usize| {
-                    let a = ((i as f32 + 0.5) / n as f32 * 2.0 - 1.0) * shrink;
-                    (a + 1.0) * 0.5 * n as f32 - 0.5
-                };
                 let at = ((y0 + y) * width + x0 + x) * c;
-                bilinear(face, to(x), to(y), &mut data[at..at + c]);
+                face.bilinear(0, [to(x), to(y)], 1.0, 0, &mut data[at..at + c]);
             }
         }
     }
     let mut image = Image::new(width, 2 * n, c, data);
     (image.depth, image.envmap) = (first.depth, Some(Envmap::Cube));
     Ok(image)
-}
-
-/// The picture's texels around texel coordinates `(x, y)`, blended, clamped at its edges.
-fn bilinear(image: &Image, x: f32, y: f32, out: &mut [f32]) {
-    let c = image.channels;
-    let (x0, y0) = (x.floor(), y.floor());
-    let (fx, fy) = (x - x0, y - y0);
-    let texel = |i: f32, j: f32| {
-        let i = (i.max(0.0) as usize).min(image.width - 1);
-        let j = (j.max(0.0) as usize).min(image.height - 1);
-        &image.data[(j * image.width + i) * c..(j * image.width + i + 1) * c]
-    };
-    let (a, b, d, e) = (
-        texel(x0, y0),
-        texel(x0 + 1.0, y0),
-        texel(x0, y0 + 1.0),
-        texel(x0 + 1.0, y0 + 1.0),
-    );
-    for k in 0..c {
-        let top = a[k] + fx * (b[k] - a[k]);
-        let bottom = d[k] + fx * (e[k] - d[k]);
-        out[k] = top + fy * (bottom - top);
-    }
 }
 
 /// Writes six faces as a cube-face environment map.

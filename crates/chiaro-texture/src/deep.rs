@@ -69,11 +69,6 @@ impl DeepTexels {
     pub fn transmittance(&self, x: usize, y: usize, z: f32) -> [f32; 3] {
         at_depth(self.texel(x, y), z)
     }
-
-    /// All the knots held: what the map costs.
-    pub fn knot_count(&self) -> usize {
-        self.knots.len()
-    }
 }
 
 /// A function's value at depth `z`: 1 before its first knot, its last value after its

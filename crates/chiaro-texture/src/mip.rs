@@ -38,7 +38,7 @@ impl Wrap {
 
     /// The texel a coordinate reads on an axis of `n` texels, if any.
     #[inline]
-    fn place(self, x: i64, n: usize) -> Option<usize> {
+    pub(crate) fn place(self, x: i64, n: usize) -> Option<usize> {
         let n = n as i64;
         match self {
             Wrap::Black => (0..n).contains(&x).then_some(x as usize),

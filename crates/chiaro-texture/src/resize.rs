@@ -190,7 +190,7 @@ fn axis(
                 if w == 0.0 {
                     continue;
                 }
-                let Some(at) = place(wrap, i, from) else {
+                let Some(at) = edge(wrap).place(i, from) else {
                     continue;
                 };
                 match taps.iter_mut().find(|(j, _)| *j == at) {
@@ -201,7 +201,7 @@ fn axis(
             let sum: f32 = taps.iter().map(|(_, w)| w).sum();
             if sum.abs() < 1e-12 {
                 // Only a box narrower than the texels can miss them all: take the nearest.
-                let at = place(wrap, centre.floor() as i64, from).unwrap_or(0);
+                let at = edge(wrap).place(centre.floor() as i64, from).unwrap_or(0);
                 return vec![(at, 1.0)];
             }
             taps.iter().map(|&(i, w)| (i, w / sum)).collect()
@@ -209,14 +209,13 @@ fn axis(
         .collect()
 }
 
-/// Texel `i` of an axis of `n` under a wrap mode (black reads the edge, as a resize
-/// should not darken it).
-fn place(wrap: Wrap, i: i64, n: usize) -> Option<usize> {
-    let n = n as i64;
-    Some(match wrap {
-        Wrap::Periodic => i.rem_euclid(n),
-        Wrap::Clamp | Wrap::Black => i.clamp(0, n - 1),
-    } as usize)
+/// How a resize reads past an axis' ends: as its wrap mode says, but black reads the edge,
+/// as a resize should not darken it.
+fn edge(wrap: Wrap) -> Wrap {
+    match wrap {
+        Wrap::Black => Wrap::Clamp,
+        other => other,
+    }
 }
 
 /// The size `txmake -resize` asks for of one axis of `n`: the power of two at or above
