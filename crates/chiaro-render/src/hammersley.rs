@@ -33,8 +33,19 @@ pub(crate) fn base(sample: u32, count: u32) -> (f32, f32) {
 
 /// The rotation of the set at point `p`.
 pub(crate) fn rotation(p: [f32; 3], salt: u32) -> (f32, f32) {
-    let key = p.iter().fold(salt, |h, x| mix(h, x.to_bits()));
+    let key = key(p, salt);
     (unit(mix(key, 1)), unit(mix(key, 2)))
+}
+
+/// A point's key for `jittered`: its position's bits hashed with a salt.
+pub(crate) fn key(p: [f32; 3], salt: u32) -> u32 {
+    p.iter().fold(salt, |h, x| mix(h, x.to_bits()))
+}
+
+/// A place within stratum `i` of a point's strata (both in [0, 1)), from its `key`.
+pub(crate) fn jittered(key: u32, i: u32) -> (f32, f32) {
+    let h = mix(key, i.wrapping_mul(2).wrapping_add(3));
+    (unit(h), unit(mix(h, 0x6a09_e667)))
 }
 
 /// A base sample moved by a rotation, wrapped into the square.

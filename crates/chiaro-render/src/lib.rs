@@ -22,6 +22,7 @@ pub mod film;
 pub mod filter;
 mod graphics;
 mod hammersley;
+mod irradiance;
 pub mod jobs;
 mod lanes;
 pub mod library;

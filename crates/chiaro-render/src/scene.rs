@@ -114,6 +114,14 @@ impl RendererServices for FrameServices<'_> {
                 tracer.transmission(call);
                 true
             }
+            ("occlusion", Some(tracer)) if !call.signature.starts_with("f(s") => {
+                tracer.hemisphere(call, self, crate::rays::Asked::Occlusion);
+                true
+            }
+            ("indirectdiffuse", Some(tracer)) => {
+                tracer.hemisphere(call, self, crate::rays::Asked::Indirect);
+                true
+            }
             ("texture", _) => self.textures.texture(call, &self.options.texture_path),
             ("bump", _) => crate::textures::bump(call),
             ("environment", _) if !raytraced => {

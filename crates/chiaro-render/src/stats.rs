@@ -24,6 +24,10 @@ pub struct FrameStats {
     pub rays: usize,
     pub ray_hits: usize,
     pub shadow_rays: usize,
+    /// Records worked out for the irradiance caches (`occlusion()`, `indirectdiffuse()`)
+    /// and the caches they are in.
+    pub irradiance_records: usize,
+    pub irradiance_caches: usize,
     /// What the tile cache read of made textures, and let go to stay within its bound.
     pub tiles: chiaro_texture::TileStats,
 }
@@ -78,6 +82,16 @@ impl FrameStats {
             out.push(format!(
                 "  rays            {} traced ({} met something), {} shadow",
                 self.rays, self.ray_hits, self.shadow_rays
+            ));
+        }
+        if self.irradiance_records > 0 {
+            let caches = match self.irradiance_caches {
+                1 => "1 cache".to_owned(),
+                n => format!("{n} caches"),
+            };
+            out.push(format!(
+                "  irradiance      {} records in {caches}",
+                self.irradiance_records
             ));
         }
         let t = &self.tiles;

@@ -239,6 +239,26 @@ impl Texturing {
         }
     }
 
+    /// The environment map `name`, found as textures are and read once, for the
+    /// directions of rays that meet nothing (`occlusion()`'s and `indirectdiffuse()`'s);
+    /// `None` (said, as the call's) where it cannot be had.
+    pub(crate) fn environment_map(
+        &self,
+        call: &mut RendererCall<'_>,
+        name: &str,
+        path: &[String],
+    ) -> Option<Arc<Result<Environment, String>>> {
+        let load = |file: &Path| Environment::open(file, &self.tiles);
+        self.open(
+            call,
+            &self.environments,
+            name,
+            path,
+            load,
+            "rays that meet nothing bring no light",
+        )
+    }
+
     /// Answers a lookup into the call's result (float or colour) from the file its first
     /// argument names, made by `load` into what `files` caches: the coordinates take
     /// `count` arguments after the name, and `at` gives each point the pyramid it reads,
@@ -287,6 +307,21 @@ impl Texturing {
         }
         true
     }
+}
+
+/// What an environment map holds along direction `d`, filtered over the footprint its
+/// changes `du` and `dv` span.
+pub(crate) fn environment_along(
+    map: &Environment,
+    d: [f32; 3],
+    du: [f32; 3],
+    dv: [f32; 3],
+) -> [f32; 3] {
+    let mut texel = [0.0f32; 3];
+    if let Some((mip, st, footprint)) = map.around(d, du, dv) {
+        mip.filtered(st, footprint, &Lookup::default(), &mut texel);
+    }
+    texel
 }
 
 impl Texturing {

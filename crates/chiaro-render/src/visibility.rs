@@ -33,6 +33,18 @@ pub struct RayAttributes {
     /// `Attribute "shade" "specularhitmode"`: what a reflection or refraction ray's hit on
     /// this surface gives (PRMan's default, its shaders).
     pub specular_hits: HitMode,
+    /// Met by the rays of `occlusion()` and `indirectdiffuse()` (PRMan's `"diffuse"`,
+    /// AIR's `"indirect"`). Where a scene never says, a primitive that casts shadows is met
+    /// (3Delight's rule, which the tutorial's `envlight` scene relies on: `"transmission"
+    /// "opaque"` alone makes the tower occlude).
+    pub diffuse: Option<bool>,
+    /// `Attribute "shade" "diffusehitmode"`: what a diffuse ray's hit on this surface
+    /// gives. Its shaders by default, as 3Delight and AIR shade them (PRMan 13 gives the
+    /// primitive's `Cs`), so `indirectdiffuse()` brings the light the surface reflects.
+    pub diffuse_hits: HitMode,
+    /// `Attribute "trace" "maxdiffusedepth"`: the most diffuse bounces in a row from this
+    /// surface on (PRMan's default, one).
+    pub max_diffuse_depth: u32,
 }
 
 /// What a ray's hit gives (PRMan's hit modes): what the surface's shaders make of it, or
@@ -67,6 +79,9 @@ impl Default for RayAttributes {
             max_specular_depth: 2,
             displacements: true,
             specular_hits: HitMode::Shader,
+            diffuse: None,
+            diffuse_hits: HitMode::Shader,
+            max_diffuse_depth: 1,
         }
     }
 }
@@ -129,7 +144,14 @@ impl RayAttributes {
             ("visibility", "transmission" | "shadow") | ("render", "casts_shadows") => {
                 self.casts(value)
             }
-            ("visibility", "diffuse" | "indirect" | "photon") => Heeded::NotYet,
+            ("visibility", "diffuse" | "indirect") => match flag(value) {
+                Some(on) => {
+                    self.diffuse = Some(on);
+                    Heeded::Used
+                }
+                None => Heeded::Unknown,
+            },
+            ("visibility", "photon") => Heeded::NotYet,
             ("visibility", _) => Heeded::Unknown,
             // BMRT: 1 camera, 2 reflection rays, 4 shadow rays.
             ("render", "visibility") => match number(value) {
@@ -163,7 +185,14 @@ impl RayAttributes {
                 }
                 None => Heeded::Unknown,
             },
-            ("trace", "maxdiffusedepth" | "samplemotion") => Heeded::NotYet,
+            ("trace", "maxdiffusedepth") => match number(value) {
+                Some(d) if d >= 0.0 => {
+                    self.max_diffuse_depth = d as u32;
+                    Heeded::Used
+                }
+                _ => Heeded::Unknown,
+            },
+            ("trace", "samplemotion") => Heeded::NotYet,
             ("trace", _) => Heeded::Unknown,
             ("shade", "specularhitmode") => match text(value).map(HitMode::named) {
                 Some(Some(Some(mode))) => {
@@ -187,7 +216,14 @@ impl RayAttributes {
                 Some("primitive" | "cache") => Heeded::NotYet,
                 _ => Heeded::Unknown,
             },
-            ("shade", "diffusehitmode") => Heeded::NotYet,
+            ("shade", "diffusehitmode") => match text(value).map(HitMode::named) {
+                Some(Some(Some(mode))) => {
+                    self.diffuse_hits = mode;
+                    Heeded::Used
+                }
+                _ if text(value) == Some("cache") => Heeded::NotYet,
+                _ => Heeded::Unknown,
+            },
             _ => Heeded::Elsewhere,
         }
     }
@@ -270,7 +306,8 @@ mod tests {
     fn names_not_traced_yet_and_unknown_names_are_told_apart() {
         let mut a = RayAttributes::default();
         let opaque = Answer::Strings(vec!["opaque".into()]);
-        assert_eq!(a.set("visibility", "indirect", &opaque), Heeded::NotYet);
+        assert_eq!(a.set("visibility", "photon", &opaque), Heeded::NotYet);
+        assert_eq!(a.set("visibility", "indirect", &opaque), Heeded::Unknown);
         assert_eq!(a.set("visibility", "mirrors", &opaque), Heeded::Unknown);
         assert_eq!(
             a.set("trace", "bias", &Answer::Floats(vec![0.5])),
@@ -278,7 +315,7 @@ mod tests {
         );
         assert_eq!(a.bias, 0.5);
         assert_eq!(a.set("shade", "rate", &opaque), Heeded::Elsewhere);
-        assert_eq!(a.set("shade", "diffusehitmode", &opaque), Heeded::NotYet);
+        assert_eq!(a.set("shade", "diffusehitmode", &opaque), Heeded::Unknown);
         assert_eq!(a.set("shade", "specularhitmode", &opaque), Heeded::Unknown);
         assert_eq!(
             a,
@@ -287,6 +324,26 @@ mod tests {
                 ..Default::default()
             }
         );
+    }
+
+    #[test]
+    fn diffuse_rays_meet_what_casts_shadows_until_a_scene_says() {
+        let on = Answer::Floats(vec![1.0]);
+        let off = Answer::Floats(vec![0.0]);
+        let mut a = RayAttributes::default();
+        assert_eq!(a.diffuse, None);
+        assert_eq!(a.set("visibility", "indirect", &on), Heeded::Used);
+        assert_eq!(a.diffuse, Some(true));
+        assert_eq!(a.set("visibility", "diffuse", &off), Heeded::Used);
+        assert_eq!(a.diffuse, Some(false));
+        let primitive = Answer::Strings(vec!["primitive".into()]);
+        assert_eq!(a.set("shade", "diffusehitmode", &primitive), Heeded::Used);
+        assert_eq!(a.diffuse_hits, HitMode::Primitive);
+        assert_eq!(
+            a.set("trace", "maxdiffusedepth", &Answer::Floats(vec![3.0])),
+            Heeded::Used
+        );
+        assert_eq!(a.max_diffuse_depth, 3);
     }
 
     #[test]

@@ -225,6 +225,8 @@ impl Renderer {
         // something is visible to rays.
         let mirrors = crate::rays::called(&prims, "environment")
             && prims.iter().any(|p| p.attributes.rays.trace);
+        let diffuse = crate::rays::called(&prims, "occlusion")
+            || crate::rays::called(&prims, "indirectdiffuse");
         let shadows = crate::rays::called(&prims, "transmission")
             || crate::rays::called(&prims, "visibility")
             || traced_shadows(&prims);
@@ -251,7 +253,7 @@ impl Renderer {
         // The tree for rays is built while the camera's pieces are planned: the two share
         // nothing, and each alone keeps both cores busy only part of the time.
         let build = || {
-            (options.raytraced || traces || mirrors || shadows).then(|| {
+            (options.raytraced || traces || mirrors || shadows || diffuse).then(|| {
                 RayScene::build(
                     &prims,
                     &pieces,
@@ -303,6 +305,12 @@ impl Renderer {
                     "shadows are traced (by transmission(), shadow(\"raytrace\") or `Attribute \"light\" \"shadows\" \"on\"`), but no primitive casts them, so nothing is in shadow: `Attribute \"visibility\" \"transmission\" \"opaque\"` (AIR: \"shadow\" 1) makes a primitive cast them",
                 );
             }
+            if diffuse && scene.meets_nothing(&prims, crate::rays::DIFFUSE) {
+                ctx.warning(
+                    "REN0104",
+                    "a shader calls occlusion() or indirectdiffuse(), but no primitive is visible to diffuse rays, so nothing occludes: `Attribute \"visibility\" \"diffuse\" 1` (AIR: \"indirect\" 1; or, where neither is said, \"transmission\" \"opaque\") makes a primitive visible to them",
+                );
+            }
             if !scene.sets.dropped.is_empty() {
                 ctx.warning(
                     "REN0065",
@@ -349,6 +357,8 @@ impl Renderer {
                     leads: None,
                     label: "",
                     hits: None,
+                    diffuse_depth: 0,
+                    diffuse_rays: false,
                 }),
                 report: Report::new(),
                 textures,
@@ -415,6 +425,8 @@ impl Renderer {
                 leads: None,
                 label: "",
                 hits: None,
+                diffuse_depth: 0,
+                diffuse_rays: false,
             };
             let points = tracer.camera_rays(&eye, samples, &channels, &mut services);
             shaded.fetch_add(points, Ordering::Relaxed);
@@ -442,6 +454,12 @@ impl Renderer {
             stats.rays = scene.counts.traced.load(Ordering::Relaxed);
             stats.ray_hits = scene.counts.hits.load(Ordering::Relaxed);
             stats.shadow_rays = scene.counts.shadow.load(Ordering::Relaxed);
+            let caches = scene.caches.all();
+            stats.irradiance_caches = caches.len();
+            stats.irradiance_records = caches
+                .iter()
+                .map(|(_, c)| c.read().unwrap_or_else(PoisonError::into_inner).len())
+                .sum();
         }
         let mut outcomes = outcomes
             .into_inner()

@@ -1142,6 +1142,87 @@ fn gather_finds_the_form_factor_of_a_disk() {
     );
 }
 
+/// `occlusion()` under the disk of `gather_finds_the_form_factor_of_a_disk` is its form
+/// factor, worked out at every point (brute force, 256 rays each, the same spread as
+/// `gather`'s: mean error under 0.006) and through the irradiance cache at `maxerror`
+/// 0.3, which stays within that of the brute-force answer (mean 0.01) with a seventeenth
+/// of the rays; `indirectdiffuse()` is the form factor times the disk's colour, its hits
+/// shaded by "constant". On the plane beside a wall, half of every hemisphere is hidden
+/// (the wall's being finite takes 0.003 from it).
+#[test]
+fn occlusion_finds_form_factors_and_the_cache_keeps_within_its_error() {
+    let (out, _, stats) = run_with("rays/occlusion", "rays-occlusion", &["--stats"], &[]);
+    let brute = read_float_tiff(&out.join("brute.tif"));
+    let cached = read_float_tiff(&out.join("cached.tif"));
+    let indirect = read_float_tiff(&out.join("indirect.tif"));
+    let want = |i: usize| {
+        let (x, y) = ((i % 64) as f32 + 0.5, (i / 64) as f32 + 0.5);
+        disk_form_factor(((x / 16.0 - 2.0).powi(2) + (2.0 - y / 16.0).powi(2)).sqrt())
+    };
+    let errors = |p: &Picture, k: usize, scale: f32| {
+        let e: Vec<f32> = (0..p.px.len())
+            .map(|i| (p.px[i][k] - scale * want(i)).abs())
+            .collect();
+        (
+            e.iter().sum::<f32>() / e.len() as f32,
+            e.iter().copied().fold(0.0, f32::max),
+        )
+    };
+    let (mean, worst) = errors(&brute, 0, 1.0);
+    assert!(
+        mean < 0.006 && worst < 0.05,
+        "brute force: mean {mean}, worst {worst}"
+    );
+    for px in &brute.px {
+        assert!(
+            (px[0] + px[1] - 1.0).abs() < 1e-5,
+            "hidden and open make {px:?}"
+        );
+    }
+    let (mean, worst) = errors(&cached, 0, 1.0);
+    assert!(
+        mean < 0.01 && worst < 0.06,
+        "cached: mean {mean}, worst {worst}"
+    );
+    let apart = brute
+        .px
+        .iter()
+        .zip(&cached.px)
+        .map(|(a, b)| (a[0] - b[0]).abs() / a[0].max(0.05))
+        .fold(0.0f32, f32::max);
+    assert!(
+        apart < 0.3,
+        "the cache strays {apart} of the brute-force answer"
+    );
+    for (k, colour) in [1.0, 0.5, 0.25].into_iter().enumerate() {
+        let (mean, worst) = errors(&indirect, k, colour);
+        assert!(
+            mean < 0.01 * colour && worst < 0.06 * colour,
+            "indirect channel {k}: mean {mean}, worst {worst}"
+        );
+    }
+    let rays = |frame| counted(&stats, frame, "rays");
+    assert!(
+        rays(2) < rays(1) / 10.0,
+        "{} rays through the cache, {} without",
+        rays(2),
+        rays(1)
+    );
+    // The wall's plane holds the normal, crossing a ring of strata whose rays fall
+    // either side of it (18 of 261): each point's answer strays by some 0.008.
+    let wall = read_float_tiff(&out.join("wall.tif"));
+    let mut total = 0.0;
+    for (i, px) in wall.px.iter().enumerate() {
+        assert!(
+            (px[0] - 0.5).abs() < 0.03,
+            "pixel {i} beside the wall: {px:?}"
+        );
+        total += px[0];
+    }
+    let mean = total / wall.px.len() as f32;
+    assert!((mean - 0.5).abs() < 0.004, "beside the wall, {mean} hidden");
+}
+
 #[test]
 fn gather_gives_the_same_bits_with_one_thread_and_two() {
     same_bits_with_one_thread_and_two("rays/gather", "gather.tif", "gather-threads");

@@ -4,7 +4,7 @@
 //! the cone's solid angle or as the cosine of its angle to the axis.
 
 /// How the rays spread over the cone.
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum Spread {
     Cosine,
     Uniform,

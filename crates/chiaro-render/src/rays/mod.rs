@@ -12,12 +12,15 @@
 mod camera;
 mod cone;
 mod gather;
+mod hemisphere;
+mod indirect;
 pub(crate) mod sets;
 mod trace;
 mod uniform;
 mod volumes;
 
 pub(crate) use camera::Eye;
+pub(crate) use indirect::Asked;
 pub(crate) use sets::TraceSets;
 pub(crate) use trace::Tracer;
 
@@ -204,6 +207,8 @@ pub(crate) struct RayScene {
     uniform: Vec<Option<uniform::Answer>>,
     /// The groups rays may be cast into (`"subset"`).
     pub sets: TraceSets,
+    /// The frame's irradiance caches.
+    pub caches: crate::irradiance::Caches,
 }
 
 /// Rays cast in a frame, counted once a call (not once a ray) by the calls that cast them.
@@ -222,6 +227,9 @@ pub(crate) const SHADOW: u32 = 2;
 
 /// The ray mask of the camera's rays (`Hider "raytrace"`).
 pub(crate) const CAMERA: u32 = 4;
+
+/// The ray mask of diffuse rays (`occlusion`, `indirectdiffuse`).
+pub(crate) const DIFFUSE: u32 = 8;
 
 /// Whether a shader calls the built-in `function`.
 pub(crate) fn calls(instance: &chiaro_vm::Instance, function: &str) -> bool {
@@ -247,12 +255,14 @@ pub(crate) fn called(prims: &[Primitive<'_>], function: &str) -> bool {
 
 /// The built-ins that cast rays from the points they are called at, which leave them
 /// uncast where no sample sees the point (`unseen`).
-const CASTING: [&str; 5] = [
+const CASTING: [&str; 7] = [
     "trace",
     "transmission",
     "visibility",
     "environment",
     "shadow",
+    "occlusion",
+    "indirectdiffuse",
 ];
 
 /// Whether the shaders of a primitive's grids may cast rays from its points.
@@ -282,6 +292,11 @@ fn mask(prim: &Primitive<'_>, camera_rays: bool) -> u32 {
     let rays = prim.attributes.rays;
     (if rays.trace { TRACE } else { 0 })
         | (if rays.transmission { SHADOW } else { 0 })
+        | (if rays.diffuse.unwrap_or(rays.transmission) {
+            DIFFUSE
+        } else {
+            0
+        })
         | (if camera_rays && rays.camera {
             CAMERA
         } else {
@@ -291,7 +306,7 @@ fn mask(prim: &Primitive<'_>, camera_rays: bool) -> u32 {
 
 /// Raster pixels per unit of camera space at depth 1 (perspective) or anywhere
 /// (orthographic).
-fn pixels_per_unit(camera: &Camera) -> f32 {
+pub(super) fn pixels_per_unit(camera: &Camera) -> f32 {
     let a = camera.to_raster(Point3::new(0.0, 0.0, 1.0));
     let b = camera.to_raster(Point3::new(1.0, 0.0, 1.0));
     (b.x - a.x).abs().max(f32::MIN_POSITIVE)
@@ -629,6 +644,7 @@ impl RayScene {
                     .map(|(p, pieces)| uniform::uniform(p, pieces).then(uniform::Answer::new))
                     .collect(),
                 sets,
+                caches: Default::default(),
             },
             report,
             printed,

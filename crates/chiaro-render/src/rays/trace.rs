@@ -60,6 +60,11 @@ pub(crate) struct Tracer<'a> {
     /// The `"hitmode"` of that call, where it gives one other than `"default"`: what its
     /// rays' hits give, whatever the surfaces met say (`HitMode`).
     pub hits: Option<HitMode>,
+    /// Diffuse rays (`occlusion`, `indirectdiffuse`) in a row before the point shaded.
+    pub diffuse_depth: u32,
+    /// Whether the rays this tracer casts are diffuse: their hits are shaded as the
+    /// surfaces met say for diffuse rays (`"diffusehitmode"`), one diffuse level deeper.
+    pub diffuse_rays: bool,
 }
 
 /// The most filtering surfaces a shadow ray passes through; behind more it is dark.
@@ -372,6 +377,16 @@ impl<'a> Reach<'a> {
             hits: self.hits,
             ..*tracer
         }
+    }
+
+    /// The `"subset"` the call names, if any.
+    pub(super) fn subset(&self) -> Option<&str> {
+        self.subset.as_deref()
+    }
+
+    /// The `"hitmode"` the call gives, if any.
+    pub(super) fn hit_mode(&self) -> Option<HitMode> {
+        self.hits
     }
 
     /// The bias at `lane`, the attribute's where the call gives none.
@@ -778,6 +793,8 @@ impl<'a> Tracer<'a> {
             tracer: Some(Tracer {
                 depth,
                 leads,
+                diffuse_depth: self.diffuse_depth + u32::from(self.diffuse_rays),
+                diffuse_rays: false,
                 ..*self
             }),
             report: Report::new(),
@@ -799,14 +816,17 @@ impl<'a> Tracer<'a> {
     }
 
     /// What hits on `prim` of rays at `depth` give: camera rays' are shaded (PRMan's
-    /// `"camerahitmode"`, whose `"primitive"` is not heeded yet); reflections' as their
-    /// call or the surface met says.
+    /// `"camerahitmode"`, whose `"primitive"` is not heeded yet); reflections' and diffuse
+    /// rays' as their call or the surface met says.
     pub(super) fn hit_mode(&self, prim: usize, depth: u32) -> HitMode {
+        let rays = self.prims[prim].attributes.rays;
         match depth {
             0 => HitMode::Shader,
-            _ => self
-                .hits
-                .unwrap_or(self.prims[prim].attributes.rays.specular_hits),
+            _ => self.hits.unwrap_or(if self.diffuse_rays {
+                rays.diffuse_hits
+            } else {
+                rays.specular_hits
+            }),
         }
     }
 

@@ -1,0 +1,362 @@
+//! Ward and Heckbert's irradiance cache, for `occlusion()` and `indirectdiffuse()`: a
+//! hemisphere's answer is worked out at some points (records) and read between them,
+//! each record carrying how fast its answer changes as the point moves (translation
+//! gradient) and as its normal turns (rotation gradient), so the answer between records is
+//! a first-order extrapolation of each, weighed by how near it is.
+//!
+//! A record answers for points within `maxerror` of its validity radius (the harmonic
+//! mean distance of what its rays met, kept between a few pixels and `"maxpixeldist"`
+//! pixels where it is); its weight falls to nought at that edge, so the answer changes
+//! smoothly where a record stops counting. Records are found through a hash of cubes: a
+//! record is filed in the cubes its reach touches at the level whose cube is at least its
+//! reach, so a point looks in one cube a level.
+//!
+//! A frame's caches are shared by the threads that shade it: which points become records
+//! depends on the order buckets are shaded in, as in PRMan and Pixie (below the noise of
+//! the records' own samples).
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, RwLock};
+
+/// One worked-out answer.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Record {
+    pub p: [f32; 3],
+    /// The unit normal it was worked out around.
+    pub n: [f32; 3],
+    /// Its validity radius.
+    pub radius: f32,
+    pub value: [f32; 3],
+    /// By channel, how the value changes as the normal turns about each axis.
+    pub rotation: [[f32; 3]; 3],
+    /// By channel, how the value changes as the point moves.
+    pub translation: [[f32; 3]; 3],
+}
+
+fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+impl Record {
+    /// Ward's error of reading this record at `p` with normal `n`: the distance over the
+    /// radius and the normals' divergence; `None` where it is `maxerror` or more, or
+    /// where the record lies in front of the point (in a crease it does not see).
+    fn error(&self, p: [f32; 3], n: [f32; 3], maxerror: f32) -> Option<f32> {
+        let d = sub(p, self.p);
+        let far = dot(d, d);
+        let reach = maxerror * self.radius;
+        if far >= reach * reach {
+            return None;
+        }
+        let along = dot(d, [n[0] + self.n[0], n[1] + self.n[1], n[2] + self.n[2]]) * 0.5;
+        if along < -0.05 * self.radius {
+            return None;
+        }
+        let turn = (1.0 - dot(n, self.n)).max(0.0).sqrt();
+        let e = far.sqrt() / self.radius + turn;
+        (e < maxerror).then_some(e)
+    }
+
+    /// The record's answer carried to `p` and `n` by its gradients.
+    fn extrapolated(&self, p: [f32; 3], n: [f32; 3]) -> [f32; 3] {
+        let d = sub(p, self.p);
+        let turn = cross(self.n, n);
+        std::array::from_fn(|c| {
+            self.value[c] + dot(turn, self.rotation[c]) + dot(d, self.translation[c])
+        })
+    }
+}
+
+/// The answers read from the records near a point: their weighed sum and total weight.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct Blend {
+    sum: [f32; 3],
+    weight: f32,
+}
+
+impl Blend {
+    /// Adds what `record` says at `p`, `n`, where it is within `maxerror`.
+    pub fn add(&mut self, record: &Record, p: [f32; 3], n: [f32; 3], maxerror: f32) {
+        let Some(e) = record.error(p, n, maxerror) else {
+            return;
+        };
+        // Falling from 1 at the record to nought at the edge of its reach, so answers
+        // change smoothly where a record stops counting, and near records blend rather
+        // than the nearest standing alone (Ward's 1 / error), which showed each record's
+        // noise as a blotch.
+        let w = 1.0 - e / maxerror;
+        let v = record.extrapolated(p, n);
+        for (sum, v) in self.sum.iter_mut().zip(v) {
+            *sum += w * v;
+        }
+        self.weight += w;
+    }
+
+    /// Adds what each of `records` says at `p`, `n`.
+    pub fn add_all(&mut self, records: &[Record], p: [f32; 3], n: [f32; 3], maxerror: f32) {
+        for record in records {
+            self.add(record, p, n, maxerror);
+        }
+    }
+
+    /// The records' mean, where some counted.
+    pub fn mean(&self) -> Option<[f32; 3]> {
+        (self.weight > 0.0).then(|| self.sum.map(|s| s / self.weight))
+    }
+
+    /// The answer, where the records that counted weigh `MIN_WEIGHT` together.
+    pub fn answer(&self) -> Option<[f32; 3]> {
+        (self.weight >= MIN_WEIGHT).then(|| self.sum.map(|s| s / self.weight))
+    }
+}
+
+/// How much the records reaching a point must weigh together for it to read them: about
+/// two, each near it, so each point's answer is a mean of several records' and their noise
+/// (a record is worked out from as many rays as a point would be) is averaged away rather
+/// than shown a record's reach at a time.
+const MIN_WEIGHT: f32 = 2.0;
+
+/// A cube of the hash: its level (its side is `2^level`) and place.
+type Cube = (i8, [i32; 3]);
+
+/// A hasher for cubes (a multiply-and-rotate of their words): the cache is looked in at
+/// every shaded point, where the standard hasher was a tenth of the frame.
+#[derive(Default)]
+struct CubeHasher(u64);
+
+impl std::hash::Hasher for CubeHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.write_u64(u64::from(*b));
+        }
+    }
+
+    fn write_u64(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+
+    fn write_i32(&mut self, word: i32) {
+        self.write_u64(word as u32 as u64);
+    }
+
+    fn write_i8(&mut self, word: i8) {
+        self.write_u64(word as u8 as u64);
+    }
+}
+
+type Cubes = HashMap<Cube, Vec<u32>, std::hash::BuildHasherDefault<CubeHasher>>;
+
+/// The records of one kind of question (one function, its settings and cache handle).
+#[derive(Default)]
+pub(crate) struct Cache {
+    records: Vec<Record>,
+    cubes: Cubes,
+    /// How far each record's answers reach.
+    reaches: Vec<f32>,
+    /// The levels some record is filed at, ascending, and the records of each.
+    levels: Vec<i8>,
+    by_level: Vec<Vec<u32>>,
+}
+
+/// The cube of `level` a point lies in.
+fn cube_of(p: [f32; 3], level: i8) -> [i32; 3] {
+    let side = (level as f32).exp2();
+    p.map(|x| (x / side).floor().clamp(i32::MIN as f32, i32::MAX as f32) as i32)
+}
+
+impl Cache {
+    pub fn len(&self) -> usize {
+        self.records.len()
+    }
+
+    /// Files a record whose answers reach `maxerror` of its radius.
+    pub fn insert(&mut self, record: Record, maxerror: f32) {
+        let reach = (record.radius * maxerror).max(1e-30);
+        let level = reach.log2().ceil().clamp(-100.0, 100.0) as i8;
+        let lower = cube_of(record.p.map(|x| x - reach), level);
+        let upper = cube_of(record.p.map(|x| x + reach), level);
+        let index = self.records.len() as u32;
+        self.records.push(record);
+        self.reaches.push(reach);
+        for x in lower[0]..=upper[0] {
+            for y in lower[1]..=upper[1] {
+                for z in lower[2]..=upper[2] {
+                    self.cubes
+                        .entry((level, [x, y, z]))
+                        .or_default()
+                        .push(index);
+                }
+            }
+        }
+        let at = match self.levels.binary_search(&level) {
+            Ok(at) => at,
+            Err(at) => {
+                self.levels.insert(at, level);
+                self.by_level.insert(at, Vec::new());
+                at
+            }
+        };
+        self.by_level[at].push(index);
+    }
+
+    /// The records whose reach may touch the box from `lo` to `hi` (a grid's points):
+    /// those filed in the cubes it overlaps, or at a level whose cubes it overlaps more
+    /// of than the level has records, those of the level whose reach touches it.
+    pub fn within(&self, lo: [f32; 3], hi: [f32; 3]) -> Vec<Record> {
+        let mut found: Vec<u32> = Vec::new();
+        for (&level, members) in self.levels.iter().zip(&self.by_level) {
+            let (a, b) = (cube_of(lo, level), cube_of(hi, level));
+            let cubes: i64 = (0..3)
+                .map(|k| i64::from(b[k]) - i64::from(a[k]) + 1)
+                .product();
+            if cubes > members.len() as i64 {
+                found.extend(members.iter().copied().filter(|&i| {
+                    let (r, reach) = (&self.records[i as usize], self.reaches[i as usize]);
+                    (0..3).all(|k| r.p[k] + reach >= lo[k] && r.p[k] - reach <= hi[k])
+                }));
+                continue;
+            }
+            for x in a[0]..=b[0] {
+                for y in a[1]..=b[1] {
+                    for z in a[2]..=b[2] {
+                        if let Some(list) = self.cubes.get(&(level, [x, y, z])) {
+                            found.extend_from_slice(list);
+                        }
+                    }
+                }
+            }
+        }
+        found.sort_unstable();
+        found.dedup();
+        found.iter().map(|&i| self.records[i as usize]).collect()
+    }
+}
+
+/// What tells one cache from another: the function, the settings its answers depend on
+/// (as bits), and its `"handle"`.
+#[derive(Clone, Debug, Hash, PartialEq, Eq)]
+pub(crate) struct Key {
+    pub function: &'static str,
+    pub settings: String,
+    pub handle: String,
+}
+
+/// A frame's caches.
+#[derive(Default)]
+pub(crate) struct Caches {
+    caches: Mutex<HashMap<Key, Arc<RwLock<Cache>>>>,
+}
+
+impl Caches {
+    /// The cache for `key`, made empty where there is none yet (or `fill`ed where a file
+    /// gives it records).
+    pub fn get(&self, key: &Key, fill: impl FnOnce() -> Cache) -> Arc<RwLock<Cache>> {
+        let mut caches = self.caches.lock().unwrap_or_else(|e| e.into_inner());
+        caches
+            .entry(key.clone())
+            .or_insert_with(|| Arc::new(RwLock::new(fill())))
+            .clone()
+    }
+
+    /// Every cache, with its key.
+    pub fn all(&self) -> Vec<(Key, Arc<RwLock<Cache>>)> {
+        let caches = self.caches.lock().unwrap_or_else(|e| e.into_inner());
+        caches.iter().map(|(k, c)| (k.clone(), c.clone())).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(p: [f32; 3], value: f32) -> Record {
+        Record {
+            p,
+            n: [0.0, 0.0, 1.0],
+            radius: 1.0,
+            value: [value; 3],
+            rotation: [[0.0; 3]; 3],
+            translation: [[0.0; 3]; 3],
+        }
+    }
+
+    #[test]
+    fn a_record_answers_within_its_reach_and_fades_at_its_edge() {
+        let mut cache = Cache::default();
+        cache.insert(record([0.0; 3], 0.25), 0.5);
+        let at = |x: f32| {
+            let p = [x, 0.0, 0.0];
+            let mut b = Blend::default();
+            b.add_all(&cache.within(p, p), p, [0.0, 0.0, 1.0], 0.5);
+            b
+        };
+        assert_eq!(at(0.1).sum.map(|s| s / at(0.1).weight), [0.25; 3]);
+        assert!(at(0.49).weight < 0.1 * at(0.1).weight);
+        assert_eq!(at(0.51).weight, 0.0);
+        assert_eq!(at(-3.0).weight, 0.0);
+        assert_eq!(at(0.1).answer(), None, "one record alone is not enough");
+    }
+
+    #[test]
+    fn records_are_found_from_any_cube_their_reach_touches() {
+        let mut cache = Cache::default();
+        // Reaches of 0.3 and 3: filed at different levels, across cube boundaries.
+        cache.insert(record([0.99, 0.99, 0.0], 1.0), 0.3);
+        let mut far = record([40.0, 0.0, 0.0], 2.0);
+        far.radius = 10.0;
+        cache.insert(far, 0.3);
+        let answer = |p: [f32; 3]| {
+            let mut b = Blend::default();
+            b.add_all(&cache.within(p, p), p, [0.0, 0.0, 1.0], 0.3);
+            b.mean()
+        };
+        let all = cache.within([-100.0; 3], [100.0; 3]);
+        assert_eq!(
+            all.len(),
+            2,
+            "a box wider than a level's cubes finds its records too"
+        );
+        assert_eq!(answer([1.2, 1.1, 0.0]), Some([1.0; 3]));
+        assert_eq!(answer([0.8, 0.8, 0.0]), Some([1.0; 3]));
+        assert_eq!(answer([42.9, 0.0, 0.0]), Some([2.0; 3]));
+        assert_eq!(answer([37.1, 0.0, 0.0]), Some([2.0; 3]));
+        assert_eq!(answer([20.0, 0.0, 0.0]), None);
+    }
+
+    #[test]
+    fn gradients_carry_a_record_to_nearby_points_and_normals() {
+        let mut r = record([0.0; 3], 0.5);
+        r.translation[0] = [0.1, 0.0, 0.0];
+        r.rotation[0] = [0.0, 0.2, 0.0];
+        let v = r.extrapolated([0.5, 0.0, 0.0], [0.0, 0.0, 1.0]);
+        assert!((v[0] - 0.55).abs() < 1e-6 && v[1] == 0.5);
+        // Turning the normal towards +x is a turn about +y.
+        let n = [0.1f32.sin(), 0.0, 0.1f32.cos()];
+        let v = r.extrapolated([0.0; 3], n);
+        assert!((v[0] - (0.5 + 0.2 * 0.1f32.sin())).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_record_in_front_of_a_point_is_not_read() {
+        // A record on a wall above a point on the floor, normals apart: out of reach.
+        let r = record([0.0, 0.0, 0.3], 1.0);
+        assert!(r.error([0.0; 3], [0.0, 0.0, 1.0], 0.5).is_none());
+        assert!(r.error([0.0, 0.0, 0.6], [0.0, 0.0, 1.0], 0.5).is_some());
+    }
+}

@@ -1,0 +1,650 @@
+//! `occlusion(P, N, samples, ...)` and `indirectdiffuse(P, N, samples, ...)` (PRMan 13,
+//! Pixie): the share of the hemisphere around `N` that something visible to diffuse rays
+//! hides within `"maxdist"`, cosine-weighted as the light a matte surface takes is, and
+//! the light the hemisphere brings (the shaded colours of what its rays meet, and the
+//! `"environmentmap"` where they meet nothing), as a mean: a white sky all round gives 1.
+//! Each point's rays are laid out in strata (`hemisphere.rs`).
+//!
+//! Where the calling primitive's `Attribute "irradiance" "maxerror"` (or the call's) is
+//! above nought, the answers are cached (`irradiance.rs`): a point within reach of records
+//! already worked out reads them, the others in the grid's order become records, so a
+//! floor needs a few hundred hemispheres where it has tens of thousands of points.
+//! `"maxpixeldist"` bounds a record's reach in pixels where it is. A `maxerror` of 0
+//! works out every point (the brute-force answer).
+//!
+//! Of the optional parameters, `"bias"`, `"maxdist"`, `"coneangle"`, `"distribution"`,
+//! `"samplebase"` (PRMan's jitter of the rays' origins, heeded as nought), `"label"`,
+//! `"subset"`, `"hitmode"`, `"environmentmap"`, `"environmentspace"`, `"falloff"`,
+//! `"falloffmode"`, `"maxerror"` and `"maxpixeldist"` are heeded; the others are said once.
+
+use chiaro_bvh::Ray;
+use chiaro_math::Matrix4;
+use chiaro_texture::Environment;
+use chiaro_vm::RendererCall;
+use std::sync::atomic::Ordering::Relaxed;
+
+use super::cone::{frame_around, Spread};
+use super::hemisphere::{Brought, Strata};
+use super::trace::{batches, unheeded, Met, Reach, BATCH};
+use super::Tracer;
+use crate::calls::{optional, visited, Param};
+use crate::hammersley;
+use crate::irradiance::{Blend, Key, Record};
+use crate::scene::FrameServices;
+
+/// Which of the two a call is.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub(crate) enum Asked {
+    Occlusion,
+    Indirect,
+}
+
+impl Asked {
+    fn name(self) -> &'static str {
+        match self {
+            Asked::Occlusion => "occlusion",
+            Asked::Indirect => "indirectdiffuse",
+        }
+    }
+}
+
+/// The most rays a point's hemisphere takes.
+const MOST_SAMPLES: usize = 4096;
+
+/// What sets the jitter of a point's strata apart from other calls'.
+const SALT: u32 = 0x6869_7273;
+
+/// The irradiance attributes' defaults: PRMan's `"maxpixeldist"`, and a `"maxerror"`
+/// above PRMan's 0.5, as each point here reads several records (`irradiance.rs`): on
+/// `occlusion_hd` it is within 1.7 % RMS of the 1024-ray brute-force answer with a
+/// twentieth of the rays.
+const MAXERROR: f32 = 0.7;
+const MAXPIXELDIST: f32 = 20.0;
+
+/// The least validity radius of a record, in pixels where it is: in a crease, where what
+/// the rays meet is near, records stop growing more numerous than the points.
+const LEAST_PIXELS: f32 = 1.5;
+
+/// How a hit's distance weakens what it hides (`"falloff"`, `"falloffmode"`).
+#[derive(Clone, Copy)]
+enum Falloff {
+    None,
+    /// `exp(-falloff × distance)`.
+    Exponential(f32),
+    /// `(1 - distance / maxdist) ^ falloff`.
+    Polynomial(f32),
+}
+
+/// A call's settings.
+struct Settings<'a> {
+    reach: Reach<'a>,
+    cone: f32,
+    spread: Spread,
+    falloff: Falloff,
+    environment: Option<String>,
+    space: String,
+    maxerror: Option<f32>,
+    maxpixeldist: Option<f32>,
+}
+
+impl<'a> Settings<'a> {
+    /// PRMan's defaults: the whole hemisphere, cosine-weighted, to infinity.
+    fn new() -> Settings<'a> {
+        Settings {
+            reach: Reach::new(),
+            cone: std::f32::consts::FRAC_PI_2,
+            spread: Spread::Cosine,
+            falloff: Falloff::None,
+            environment: None,
+            space: "world".into(),
+            maxerror: None,
+            maxpixeldist: None,
+        }
+    }
+
+    fn of(call: &mut RendererCall<'a>, asked: Asked) -> Settings<'a> {
+        let mut settings = Settings::new();
+        let (mut falloff, mut mode) = (0.0, 0.0);
+        let function = asked.name();
+        let first = |p: &Param<'_>| p.value.get::<1>(0)[0];
+        for param in optional(&call.args, &call.strings, 3) {
+            match (param.name.as_str(), param.text.as_deref()) {
+                ("coneangle", None) => settings.cone = first(&param),
+                ("distribution", Some("cosine")) => settings.spread = Spread::Cosine,
+                ("distribution", Some("uniform")) => settings.spread = Spread::Uniform,
+                ("environmentmap", Some(map)) => {
+                    settings.environment = (!map.is_empty()).then(|| map.to_owned())
+                }
+                ("environmentspace", Some(space)) => settings.space = space.to_owned(),
+                ("falloff", None) => falloff = first(&param),
+                ("falloffmode", None) => mode = first(&param),
+                ("maxerror", None) => settings.maxerror = Some(first(&param)),
+                ("maxpixeldist", None) => settings.maxpixeldist = Some(first(&param)),
+                ("samplebase", None) if first(&param) == 0.0 => {}
+                ("distribution", other) => call.said.push(format!(
+                    "{function}() knows the distributions \"cosine\" and \"uniform\", not {other:?}: the rays are spread as the cosine"
+                )),
+                _ => {
+                    if !settings.reach.heeds(&param) {
+                        call.said.push(unheeded(function, &param));
+                    }
+                }
+            }
+        }
+        if falloff > 0.0 {
+            settings.falloff = if mode == 1.0 {
+                Falloff::Polynomial(falloff)
+            } else {
+                Falloff::Exponential(falloff)
+            };
+        }
+        settings
+    }
+
+    /// What tells this call's answers from others' in the caches.
+    fn key(&self, asked: Asked, strata: &Strata, maxdist: f32, handle: String) -> Key {
+        let falloff = match self.falloff {
+            Falloff::None => (0, 0.0),
+            Falloff::Exponential(f) => (1, f),
+            Falloff::Polynomial(f) => (2, f),
+        };
+        Key {
+            function: asked.name(),
+            settings: format!(
+                "{} {} {:?} {} {:?} {:?} {:?} {} {:?}",
+                strata.count(),
+                self.cone,
+                self.spread,
+                maxdist,
+                falloff,
+                self.environment,
+                self.reach.subset(),
+                self.space,
+                self.reach.hit_mode(),
+            ),
+            handle,
+        }
+    }
+
+    /// How much a hit `distance` away hides, of rays reaching `maxdist`.
+    fn hides(&self, distance: f32, maxdist: f32) -> f32 {
+        match self.falloff {
+            Falloff::None => 1.0,
+            Falloff::Exponential(f) => (-f * distance).exp(),
+            Falloff::Polynomial(f) if maxdist.is_finite() => {
+                (1.0 - distance / maxdist).clamp(0.0, 1.0).powf(f)
+            }
+            Falloff::Polynomial(_) => 1.0,
+        }
+    }
+}
+
+/// A point the call answers at: its lane, place and unit normal.
+#[derive(Clone, Copy)]
+struct Point {
+    lane: usize,
+    p: [f32; 3],
+    n: [f32; 3],
+}
+
+/// A point whose hemisphere is worked out here: which point, where its rays' slots
+/// start, and its record once its rays have brought what they met.
+struct Fresh {
+    point: usize,
+    start: usize,
+    /// The least and most validity radius it may have.
+    bounds: (f32, f32),
+    record: Record,
+}
+
+/// How many times at most a grid's points not yet reached are given records, after
+/// neighbour clamping shrinks some.
+const ROUNDS: usize = 2;
+
+/// How a call's rays are cast.
+struct Aim<'s> {
+    strata: &'s Strata,
+    sky: Option<&'s Sky<'s>>,
+    settings: &'s Settings<'s>,
+    maxdist: f32,
+    bias: f32,
+    mask: u32,
+    asked: Asked,
+}
+
+/// The rays a call has cast: by slot, what each brought (black where a hit is still to
+/// be shaded) and how far it went, the hits to shade (`Met::lane` their slots) and how
+/// many met something.
+struct Cast<'a> {
+    light: Vec<[f32; 3]>,
+    distance: Vec<f32>,
+    met: Vec<Met<'a>>,
+    hits: usize,
+}
+
+impl Cast<'_> {
+    /// What the rays of the point whose slots begin at `start` brought.
+    fn brought<'b>(&'b self, strata: &Strata, frame: [[f32; 3]; 3], start: usize) -> Brought<'b> {
+        let end = start + strata.count();
+        Brought {
+            strata: *strata,
+            frame,
+            light: &self.light[start..end],
+            distance: &self.distance[start..end],
+        }
+    }
+}
+
+/// The points in the order they may become records: those deepest inside the grid
+/// (farthest in rows and columns from its edges and its blocks') first, so a record at
+/// an edge where the surface meets another (whose rays see past it) comes after the
+/// records beside it, whose radii then keep its own small (`clamp_neighbours`).
+fn inside_out(points: &[Point], grid: &chiaro_vm::Grid) -> Vec<usize> {
+    let (nu, rows) = (grid.nu.max(1), grid.block_rows.max(1));
+    let depth = |lane: usize| {
+        let (u, v) = (lane % nu, (lane / nu) % rows);
+        u.min(nu - 1 - u).min(v).min(rows - 1 - v)
+    };
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(depth(points[i].lane)));
+    order
+}
+
+/// Keeps the radius of each record made this round (`fresh[from..]`) within each
+/// neighbour's radius plus their distance, and the earlier fresh ones within the new
+/// ones'; neighbours are records whose normals are near enough for their points to read
+/// each other. Whether some radius shrank.
+fn clamp_neighbours(fresh: &mut [Fresh], from: usize, cached: &[Record], maxerror: f32) -> bool {
+    let near = |a: &Record, b: &Record| {
+        let turn = (1.0 - a.n.iter().zip(&b.n).map(|(x, y)| x * y).sum::<f32>()).max(0.0);
+        (turn.sqrt() < maxerror).then(|| {
+            let d: f32 = (0..3).map(|k| (a.p[k] - b.p[k]).powi(2)).sum();
+            d.sqrt()
+        })
+    };
+    let mut shrank = false;
+    for i in from..fresh.len() {
+        let mut most = fresh[i].record.radius;
+        for r in cached {
+            if let Some(d) = near(&fresh[i].record, r) {
+                most = most.min(r.radius + d);
+            }
+        }
+        for j in 0..fresh.len() {
+            if j == i {
+                continue;
+            }
+            if let Some(d) = near(&fresh[i].record, &fresh[j].record) {
+                most = most.min(fresh[j].record.radius + d);
+                let theirs = fresh[i].record.radius + d;
+                if j < from && theirs < fresh[j].record.radius {
+                    fresh[j].record.radius = theirs;
+                    shrank = true;
+                }
+            }
+        }
+        if most < fresh[i].record.radius {
+            fresh[i].record.radius = most;
+            shrank = true;
+        }
+    }
+    shrank
+}
+
+/// What a call's environment map gives a ray that meets nothing.
+struct Sky<'e> {
+    map: &'e Environment,
+    /// From the shader's space to the map's.
+    to_map: Matrix4,
+    /// The angle a ray stands for, as the map's footprint.
+    width: f32,
+}
+
+impl Sky<'_> {
+    fn along(&self, d: [f32; 3]) -> [f32; 3] {
+        let v = self
+            .to_map
+            .transform_vector(chiaro_math::Vector3::new(d[0], d[1], d[2]));
+        let Some([u, v, w]) = frame_around([v.x, v.y, v.z]) else {
+            return [0.0; 3];
+        };
+        let across = |a: [f32; 3]| a.map(|x| x * self.width);
+        crate::textures::environment_along(self.map, w, across(u), across(v))
+    }
+}
+
+impl Tracer<'_> {
+    /// Whether diffuse rays may be cast from here: not past `Option "trace" "maxdepth"`
+    /// nor the calling surface's `"maxdiffusedepth"`.
+    fn may_diffuse(&self) -> bool {
+        let rays = self.prims[self.from].attributes.rays;
+        self.depth < self.max_depth && self.diffuse_depth < rays.max_diffuse_depth
+    }
+
+    /// Answers `occlusion()` or `indirectdiffuse()` into the call's result.
+    pub(crate) fn hemisphere(
+        &self,
+        call: &mut RendererCall<'_>,
+        frame: &mut FrameServices<'_>,
+        asked: Asked,
+    ) {
+        let n = call.grid.len();
+        let lanes = visited(call.lanes);
+        if let Some((layout, out)) = call.result.as_mut() {
+            let plane = layout.plane(n);
+            for values in out.chunks_exact_mut(plane).take(layout.comps.min(3)) {
+                for &lane in &lanes {
+                    values[lane] = 0.0;
+                }
+            }
+        }
+        let settings = Settings::of(call, asked);
+        let arg = |i: usize| call.args.get(i).map(|(_, s)| *s);
+        let (Some(at), Some(normal), Some(samples)) = (arg(0), arg(1), arg(2)) else {
+            return;
+        };
+        let Some(&first) = lanes.first() else {
+            return;
+        };
+        let samples = samples.get::<1>(first)[0].round().max(0.0) as usize;
+        if samples == 0 || !self.may_diffuse() {
+            return;
+        }
+        let strata = Strata::new(samples.min(MOST_SAMPLES), settings.cone, settings.spread);
+        let points: Vec<Point> = lanes
+            .iter()
+            .filter(|&&lane| !call.grid.hidden.get(lane).copied().unwrap_or(false))
+            .filter_map(|&lane| {
+                let (p, n) = (at.get::<3>(lane), normal.get::<3>(lane));
+                let frame = frame_around(n)?;
+                p.iter().all(|x| x.is_finite()).then_some(Point {
+                    lane,
+                    p,
+                    n: frame[2],
+                })
+            })
+            .collect();
+        let environment = settings.environment.as_deref().and_then(|name| {
+            frame
+                .textures
+                .environment_map(call, name, &frame.options.texture_path)
+        });
+        let sky = environment.as_ref().and_then(|loaded| {
+            let map = loaded.as_ref().as_ref().ok()?;
+            let to_map = chiaro_vm::RendererServices::space(frame, &settings.space)
+                .and_then(|m| m.inverse())
+                .unwrap_or(Matrix4::IDENTITY);
+            Some(Sky {
+                map,
+                to_map,
+                width: (std::f32::consts::TAU / strata.count() as f32).sqrt(),
+            })
+        });
+        let grid = call.grid;
+        let answers = self.answer(
+            frame,
+            asked,
+            &settings,
+            (&strata, sky.as_ref()),
+            (&points, grid),
+        );
+        let Some((layout, out)) = call.result.as_mut() else {
+            return;
+        };
+        let (plane, comps) = (layout.plane(n), layout.comps.min(3));
+        for (point, value) in points.iter().zip(answers) {
+            for (k, v) in value.iter().take(comps).enumerate() {
+                out[k * plane + point.lane] = *v;
+            }
+        }
+    }
+
+    /// The answer at each point: read from the cache where records reach it, else worked
+    /// out (and cached where the cache is on).
+    fn answer(
+        &self,
+        frame: &mut FrameServices<'_>,
+        asked: Asked,
+        settings: &Settings<'_>,
+        (strata, sky): (&Strata, Option<&Sky<'_>>),
+        (points, grid): (&[Point], &chiaro_vm::Grid),
+    ) -> Vec<[f32; 3]> {
+        let attributes = self.prims[self.from].attributes;
+        let number = |name: &str| match attributes.user.get(name) {
+            Some(chiaro_vm::Answer::Floats(f)) => f.first().copied(),
+            _ => None,
+        };
+        let text = |name: &str| match attributes.user.get(name) {
+            Some(chiaro_vm::Answer::Strings(s)) => s.first().cloned(),
+            _ => None,
+        };
+        let maxerror = settings
+            .maxerror
+            .or_else(|| number("irradiance:maxerror"))
+            .unwrap_or(MAXERROR);
+        let maxpixeldist = settings
+            .maxpixeldist
+            .or_else(|| number("irradiance:maxpixeldist"))
+            .unwrap_or(MAXPIXELDIST);
+        let first = points.first().map_or(0, |p| p.lane);
+        let maxdist = settings.reach.far(first);
+        let cache = (maxerror > 0.0).then(|| {
+            let handle = text("irradiance:handle").unwrap_or_default();
+            let key = settings.key(asked, strata, maxdist, handle);
+            self.scene.caches.get(&key, Default::default)
+        });
+        // What the frame's records say at each point.
+        let (lo, hi) = points.iter().fold(
+            ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]),
+            |(lo, hi), q| {
+                (
+                    std::array::from_fn(|k| lo[k].min(q.p[k])),
+                    std::array::from_fn(|k| hi[k].max(q.p[k])),
+                )
+            },
+        );
+        let near: Vec<Record> = cache.as_ref().map_or(Vec::new(), |c| {
+            c.read().unwrap_or_else(|e| e.into_inner()).within(lo, hi)
+        });
+        let cached: Vec<Blend> = points
+            .iter()
+            .map(|q| {
+                let mut blend = Blend::default();
+                blend.add_all(&near, q.p, q.n, maxerror);
+                blend
+            })
+            .collect();
+        // The points the records do not reach enough, deepest inside the grid first
+        // (`inside_out`): each becomes a record unless those made before it here reach
+        // it. A record's radius is then kept within its neighbours' plus their distance
+        // (Křivánek's neighbour clamping): a point on a surface's edge where another
+        // stands on it (a wall's foot on the floor) casts its lower rays along the
+        // floor's plane, meets nothing there, and would spread that light over the wall.
+        // Points it then no longer reaches get records of their own, in a few more rounds.
+        let pixel = self.pixel_size();
+        let mut fresh: Vec<Fresh> = Vec::new();
+        let mut local: Vec<Record> = Vec::new();
+        let mut rays = Cast {
+            light: Vec::new(),
+            distance: Vec::new(),
+            met: Vec::new(),
+            hits: 0,
+        };
+        let aim = Aim {
+            strata,
+            sky,
+            settings,
+            maxdist,
+            bias: settings.reach.bias(first, attributes.rays.bias),
+            mask: settings.reach.mask(self.scene, super::DIFFUSE),
+            asked,
+        };
+        let blend = |local: &[Record], i: usize| {
+            let mut blend = cached[i];
+            blend.add_all(local, points[i].p, points[i].n, maxerror);
+            blend
+        };
+        let order = inside_out(points, grid);
+        for _ in 0..ROUNDS {
+            let before = fresh.len();
+            for &i in &order {
+                let point = &points[i];
+                if cache.is_some() && blend(&local, i).answer().is_some() {
+                    continue;
+                }
+                let Some(axes) = frame_around(point.n) else {
+                    continue;
+                };
+                let start = rays.light.len();
+                self.cast_hemisphere(&aim, point, axes, &mut rays);
+                let size = point.p[2].abs() * pixel.0 + pixel.1;
+                let bounds = (LEAST_PIXELS * size, maxpixeldist * size);
+                let record = rays.brought(strata, axes, start).record(point.p, bounds);
+                local.push(record);
+                fresh.push(Fresh {
+                    point: i,
+                    start,
+                    bounds,
+                    record,
+                });
+            }
+            if cache.is_none() || fresh.len() == before {
+                break;
+            }
+            if !clamp_neighbours(&mut fresh, before, &near, maxerror) {
+                break;
+            }
+            local = fresh.iter().map(|f| f.record).collect();
+        }
+        self.scene
+            .counts
+            .traced
+            .fetch_add(rays.light.len(), Relaxed);
+        self.scene.counts.hits.fetch_add(rays.hits, Relaxed);
+        if !rays.met.is_empty() {
+            let mut met = std::mem::take(&mut rays.met);
+            self.shade_diffuse(&mut met, &mut rays.light, settings, frame);
+            // The records' answers and gradients again, with what the hits gave.
+            for f in &mut fresh {
+                let axes = frame_around(points[f.point].n).unwrap_or([[0.0; 3]; 3]);
+                let radius = f.record.radius;
+                f.record = rays
+                    .brought(strata, axes, f.start)
+                    .record(f.record.p, f.bounds);
+                f.record.radius = radius;
+            }
+            local = fresh.iter().map(|f| f.record).collect();
+        }
+        let answers: Vec<[f32; 3]> = if cache.is_some() {
+            (0..points.len())
+                .map(|i| blend(&local, i).mean().unwrap_or([0.0; 3]))
+                .collect()
+        } else {
+            let mut answers = vec![[0.0; 3]; points.len()];
+            for f in &fresh {
+                answers[f.point] = f.record.value;
+            }
+            answers
+        };
+        if let Some(cache) = &cache {
+            let mut cache = cache.write().unwrap_or_else(|e| e.into_inner());
+            for f in &fresh {
+                cache.insert(f.record, maxerror);
+            }
+        }
+        answers
+    }
+
+    /// Casts a point's rays, adding what each brought and how far it went to `rays`.
+    fn cast_hemisphere<'s>(
+        &'s self,
+        aim: &Aim<'_>,
+        point: &Point,
+        axes: [[f32; 3]; 3],
+        rays: &mut Cast<'s>,
+    ) {
+        let key = hammersley::key(point.p, SALT);
+        for s in 0..aim.strata.count() {
+            let dir = aim
+                .strata
+                .direction(axes, s, hammersley::jittered(key, s as u32));
+            let ray = Ray {
+                org: point.p,
+                dir,
+                tnear: aim.bias,
+                tfar: aim.maxdist,
+                mask: aim.mask,
+            };
+            let (l, d) = match aim.asked {
+                Asked::Occlusion => match self.scene.intersect(&ray) {
+                    Some(hit) => ([aim.settings.hides(hit.t, aim.maxdist); 3], hit.t),
+                    None => ([0.0; 3], f32::INFINITY),
+                },
+                Asked::Indirect => match self.scene.meet(&ray, rays.light.len(), point.p) {
+                    Some((m, t)) => {
+                        rays.met.push(m);
+                        ([0.0; 3], t)
+                    }
+                    None => (aim.sky.map_or([0.0; 3], |s| s.along(dir)), f32::INFINITY),
+                },
+            };
+            rays.hits += usize::from(d.is_finite());
+            rays.light.push(l);
+            rays.distance.push(d);
+        }
+    }
+
+    /// Shades what diffuse rays met (`met`, each by its slot in `light`) and puts the
+    /// colour each hit gives in its slot.
+    fn shade_diffuse(
+        &self,
+        met: &mut [Met<'_>],
+        light: &mut [[f32; 3]],
+        settings: &Settings<'_>,
+        frame: &mut FrameServices<'_>,
+    ) {
+        met.sort_by_key(|m| (m.prim, m.lane));
+        let casting = Tracer {
+            diffuse_rays: true,
+            ..settings.reach.casting(self)
+        };
+        for range in batches(met, BATCH) {
+            let batch = &met[range];
+            let mut s = casting.shade_traced(batch, frame);
+            casting.through_volumes(batch, &mut s, frame);
+            let per = self.scene.points_per_hit(batch[0].prim);
+            let points = per * batch.len();
+            for (b, m) in batch.iter().enumerate() {
+                let k = per * b + m.corner;
+                light[m.lane] = std::array::from_fn(|c| s.ci[c * points + k]);
+            }
+            s.recycle();
+        }
+    }
+
+    /// The size of a pixel in camera space at depth `z`, as `z × a + b`: `a` a
+    /// perspective camera's size at depth 1, `b` an orthographic one's.
+    fn pixel_size(&self) -> (f32, f32) {
+        let unit = 1.0 / super::pixels_per_unit(self.hider.camera);
+        if self.hider.camera.perspective() {
+            (unit, 0.0)
+        } else {
+            (0.0, unit)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn falloff_weakens_far_hits_as_prman_says() {
+        let mut s = Settings::new();
+        assert_eq!(s.hides(5.0, 10.0), 1.0);
+        s.falloff = Falloff::Exponential(2.0);
+        assert!((s.hides(0.5, 10.0) - (-1.0f32).exp()).abs() < 1e-6);
+        s.falloff = Falloff::Polynomial(2.0);
+        assert!((s.hides(5.0, 10.0) - 0.25).abs() < 1e-6);
+    }
+}
