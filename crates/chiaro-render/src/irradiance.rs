@@ -31,6 +31,16 @@ pub(crate) struct Record {
     pub rotation: [[f32; 3]; 3],
     /// By channel, how the value changes as the point moves.
     pub translation: [[f32; 3]; 3],
+    /// What the call gives besides through its output parameters (`occlusion()`'s sky
+    /// seen and the mean open direction), read between records without gradients.
+    pub extra: [f32; 6],
+}
+
+/// What the records say at a point: the value, and the extras.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Estimate {
+    pub value: [f32; 3],
+    pub extra: [f32; 6],
 }
 
 fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
@@ -83,6 +93,7 @@ impl Record {
 #[derive(Clone, Copy, Default)]
 pub(crate) struct Blend {
     sum: [f32; 3],
+    extra: [f32; 6],
     weight: f32,
 }
 
@@ -101,6 +112,9 @@ impl Blend {
         for (sum, v) in self.sum.iter_mut().zip(v) {
             *sum += w * v;
         }
+        for (sum, v) in self.extra.iter_mut().zip(record.extra) {
+            *sum += w * v;
+        }
         self.weight += w;
     }
 
@@ -112,13 +126,16 @@ impl Blend {
     }
 
     /// The records' mean, where some counted.
-    pub fn mean(&self) -> Option<[f32; 3]> {
-        (self.weight > 0.0).then(|| self.sum.map(|s| s / self.weight))
+    pub fn mean(&self) -> Option<Estimate> {
+        (self.weight > 0.0).then(|| Estimate {
+            value: self.sum.map(|s| s / self.weight),
+            extra: self.extra.map(|s| s / self.weight),
+        })
     }
 
-    /// The answer, where the records that counted weigh `MIN_WEIGHT` together.
-    pub fn answer(&self) -> Option<[f32; 3]> {
-        (self.weight >= MIN_WEIGHT).then(|| self.sum.map(|s| s / self.weight))
+    /// Whether the records that counted weigh `MIN_WEIGHT` together: enough to answer.
+    pub fn enough(&self) -> bool {
+        self.weight >= MIN_WEIGHT
     }
 }
 
@@ -293,6 +310,7 @@ mod tests {
             value: [value; 3],
             rotation: [[0.0; 3]; 3],
             translation: [[0.0; 3]; 3],
+            extra: [0.0; 6],
         }
     }
 
@@ -310,7 +328,7 @@ mod tests {
         assert!(at(0.49).weight < 0.1 * at(0.1).weight);
         assert_eq!(at(0.51).weight, 0.0);
         assert_eq!(at(-3.0).weight, 0.0);
-        assert_eq!(at(0.1).answer(), None, "one record alone is not enough");
+        assert!(!at(0.1).enough(), "one record alone is not enough");
     }
 
     #[test]
@@ -324,7 +342,7 @@ mod tests {
         let answer = |p: [f32; 3]| {
             let mut b = Blend::default();
             b.add_all(&cache.within(p, p), p, [0.0, 0.0, 1.0], 0.3);
-            b.mean()
+            b.mean().map(|e| e.value)
         };
         let all = cache.within([-100.0; 3], [100.0; 3]);
         assert_eq!(

@@ -35,6 +35,7 @@ const STANDARD: &[(&str, &str)] = &[
         "distantlight",
         include_str!("../../../shaders/distantlight.sl"),
     ),
+    ("envlight", include_str!("../../../shaders/envlight.sl")),
     ("fog", include_str!("../../../shaders/fog.sl")),
     ("matte", include_str!("../../../shaders/matte.sl")),
     ("metal", include_str!("../../../shaders/metal.sl")),

@@ -85,6 +85,7 @@ fn unshadowed<'a>(
         grid,
         globals: Vec::new(),
         said: Vec::new(),
+        outputs: Vec::new(),
     };
     if frame.renderer_call(&mut call) {
         Some(out)

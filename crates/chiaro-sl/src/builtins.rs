@@ -550,6 +550,15 @@ pub fn renamed(name: &str) -> Option<&'static str> {
         .map(|(_, new)| *new)
 }
 
+/// Whether the optional parameter `name` of `function` is one the renderer writes (PRMan's
+/// `occlusion(..., "environmentcolor", c)`): the variable after it is written by the call.
+pub fn writes_option(function: &str, name: &str) -> bool {
+    matches!(
+        (function, name),
+        ("occlusion", "environmentcolor" | "environmentdir") | ("indirectdiffuse", "occlusion")
+    )
+}
+
 pub fn overloads(name: &str) -> impl Iterator<Item = &'static Builtin> + '_ {
     by_name().get(name).into_iter().flatten().copied()
 }

@@ -231,6 +231,7 @@ fn standard_shaders_parse() {
             "defaultsurface",
             "depthcue",
             "distantlight",
+            "envlight",
             "fog",
             "matte",
             "metal",

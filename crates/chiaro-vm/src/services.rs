@@ -107,6 +107,10 @@ pub struct RendererCall<'a> {
     /// What the renderer has to say of the call (an optional parameter it does not heed):
     /// reported once for the call's place in the shader.
     pub said: Vec<String>,
+    /// What the renderer gives back through output optional parameters (`occlusion(...,
+    /// "environmentcolor", c)`): by the argument's place, its value's planes of floats a
+    /// point (a float's one, a triple's three), written where the call runs.
+    pub outputs: Vec<(usize, Vec<f32>)>,
 }
 
 impl<'a> RendererCall<'a> {

@@ -289,3 +289,88 @@ fn holed_shadow(name: &str, want: impl Fn(f32, f32) -> Option<f32>) {
         "{through} through, not {hole}"
     );
 }
+
+/// Where the ray through pixel `(x, y)` of a 48-pixel square picture with a 30° field of
+/// view meets the unit sphere 5 units ahead (`testsuite/lights/furnace`): the normal
+/// there, if it meets it.
+fn furnace_normal(x: f32, y: f32) -> Option<[f32; 3]> {
+    let tan = (15.0f32).to_radians().tan();
+    let d = [(x / 24.0 - 1.0) * tan, (1.0 - y / 24.0) * tan, 1.0];
+    let (dd, dc) = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2], 5.0 * d[2]);
+    let disc = dc * dc - dd * 24.0;
+    (disc > 0.0).then(|| {
+        let t = (dc - disc.sqrt()) / dd;
+        [t * d[0], t * d[1], t * d[2] - 5.0]
+    })
+}
+
+/// The furnace test: `envlight` in a white environment (a map made by
+/// `MakeLatLongEnvironment`, or its white sky) lights a white matte sphere to 1 at every
+/// pixel wholly on it; on a floor, each point sees the share of its sky above the
+/// horizon, (1 + n_y) / 2.
+#[test]
+fn envlight_passes_the_furnace_test() {
+    let mapped = render("furnace", "mapped.tif");
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("lights/furnace");
+    let sky = read_float_tiff(&out.join("sky.tif"));
+    let floor = read_float_tiff(&out.join("floor.tif"));
+    let inside = |i: usize| {
+        let (x, y) = ((i % 48) as f32, (i / 48) as f32);
+        let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)];
+        corners
+            .iter()
+            .all(|(a, b)| furnace_normal(x + a, y + b).is_some())
+            .then(|| furnace_normal(x + 0.5, y + 0.5))
+            .flatten()
+    };
+    let mut counted = 0;
+    for i in 0..48 * 48 {
+        let Some(n) = inside(i) else { continue };
+        counted += 1;
+        for (picture, name) in [(&mapped, "the map"), (&sky, "the white sky")] {
+            let v = picture.px[i][0];
+            assert!((v - 1.0).abs() < 0.03, "pixel {i} lit by {name}: {v}");
+        }
+        let want = (1.0 + n[1]) / 2.0;
+        let v = floor.px[i][0];
+        assert!(
+            (v - want).abs() < 0.06,
+            "pixel {i} on the floor (normal {n:?}): {v}, not {want}"
+        );
+    }
+    assert!(counted > 900, "{counted} pixels on the sphere");
+}
+
+/// `examples/tower/tower.rib` renders without a word, lit by its probe alone: the faces
+/// turned to the low sun are the warm, bright ones (the front block's right face, the
+/// shaft's), the others take the blue sky, and the ground darkens where a block stands on
+/// it (pixels looked at in the picture).
+#[test]
+fn the_tower_example_is_lit_by_its_probe_with_occlusion() {
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/tower");
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("example_tower");
+    let _ = std::fs::remove_dir_all(&out);
+    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
+        .args(["render", "-o"])
+        .arg(&out)
+        .arg(example.join("tower.rib"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success() && stderr.is_empty(), "{stderr}");
+    let p = read_float_tiff(&out.join("tower.tif"));
+    let at = |x: usize, y: usize| p.px[y * p.w + x];
+    for (lit, shade) in [((215, 450), (120, 450)), ((265, 200), (240, 200))] {
+        let (l, s) = (at(lit.0, lit.1), at(shade.0, shade.1));
+        assert!(l[0] > s[0] + 0.1, "sunlit {l:?} against shaded {s:?}");
+        assert!(
+            l[0] > l[2] + 0.05 && s[2] > s[0],
+            "sun warm, sky cool: {l:?} {s:?}"
+        );
+    }
+    let (base, open) = (at(150, 533), at(400, 600));
+    assert!(
+        base[1] < open[1] - 0.02,
+        "the ground by a block {base:?}, open {open:?}"
+    );
+}

@@ -124,6 +124,7 @@ impl Brought<'_> {
             value: self.mean(),
             rotation,
             translation,
+            extra: [0.0; 6],
         }
     }
 

@@ -19,17 +19,17 @@
 
 use chiaro_bvh::Ray;
 use chiaro_math::Matrix4;
-use chiaro_texture::Environment;
 use chiaro_vm::RendererCall;
 use std::sync::atomic::Ordering::Relaxed;
 
 use super::cone::{frame_around, Spread};
 use super::hemisphere::{Brought, Strata};
+use super::sky::{Sampler, Sky};
 use super::trace::{batches, unheeded, Met, Reach, BATCH};
 use super::Tracer;
 use crate::calls::{optional, visited, Param};
 use crate::hammersley;
-use crate::irradiance::{Blend, Key, Record};
+use crate::irradiance::{Blend, Estimate, Key, Record};
 use crate::scene::FrameServices;
 
 /// Which of the two a call is.
@@ -85,6 +85,12 @@ struct Settings<'a> {
     space: String,
     maxerror: Option<f32>,
     maxpixeldist: Option<f32>,
+    /// The places of the output parameters' variables among the call's arguments:
+    /// `occlusion()`'s `"environmentcolor"` and `"environmentdir"`, `indirectdiffuse()`'s
+    /// `"occlusion"`.
+    sky_out: Option<usize>,
+    dir_out: Option<usize>,
+    hidden_out: Option<usize>,
 }
 
 impl<'a> Settings<'a> {
@@ -99,7 +105,16 @@ impl<'a> Settings<'a> {
             space: "world".into(),
             maxerror: None,
             maxpixeldist: None,
+            sky_out: None,
+            dir_out: None,
+            hidden_out: None,
         }
+    }
+
+    /// Whether the sky is summed: for `indirectdiffuse()`, and for `occlusion()` where its
+    /// `"environmentcolor"` is asked for.
+    fn sums_sky(&self, asked: Asked) -> bool {
+        asked == Asked::Indirect || self.sky_out.is_some()
     }
 
     fn of(call: &mut RendererCall<'a>, asked: Asked) -> Settings<'a> {
@@ -107,8 +122,22 @@ impl<'a> Settings<'a> {
         let (mut falloff, mut mode) = (0.0, 0.0);
         let function = asked.name();
         let first = |p: &Param<'_>| p.value.get::<1>(0)[0];
-        for param in optional(&call.args, &call.strings, 3) {
+        for (k, param) in optional(&call.args, &call.strings, 3)
+            .into_iter()
+            .enumerate()
+        {
+            let at = 3 + 2 * k + 1;
+            let comps = call.args.get(at).map_or(0, |(l, _)| l.comps);
             match (param.name.as_str(), param.text.as_deref()) {
+                ("environmentcolor", None) if asked == Asked::Occlusion && comps == 3 => {
+                    settings.sky_out = Some(at)
+                }
+                ("environmentdir", None) if asked == Asked::Occlusion && comps == 3 => {
+                    settings.dir_out = Some(at)
+                }
+                ("occlusion", None) if asked == Asked::Indirect && comps == 1 => {
+                    settings.hidden_out = Some(at)
+                }
                 ("coneangle", None) => settings.cone = first(&param),
                 ("distribution", Some("cosine")) => settings.spread = Spread::Cosine,
                 ("distribution", Some("uniform")) => settings.spread = Spread::Uniform,
@@ -151,7 +180,8 @@ impl<'a> Settings<'a> {
         Key {
             function: asked.name(),
             settings: format!(
-                "{} {} {:?} {} {:?} {:?} {:?} {} {:?}",
+                "{} {} {} {:?} {} {:?} {:?} {:?} {} {:?}",
+                self.sky_out.is_some() || self.dir_out.is_some(),
                 strata.count(),
                 self.cone,
                 self.spread,
@@ -194,7 +224,50 @@ struct Fresh {
     start: usize,
     /// The least and most validity radius it may have.
     bounds: (f32, f32),
+    /// What its rays found open.
+    open: Open,
     record: Record,
+}
+
+/// What a point's rays found of the open sky: the sky seen by the strata's rays that met
+/// nothing and by those drawn from the map's light, each a mean over the strata (as
+/// `sky.rs` weighs them), the share of the strata's rays that met something, and the sum
+/// of the open directions.
+#[derive(Clone, Copy, Default)]
+struct Open {
+    missed: [f32; 3],
+    drawn: [f32; 3],
+    hidden: f32,
+    dir: [f32; 3],
+}
+
+impl Open {
+    /// A record of the strata with what the open sky adds: `indirectdiffuse()`'s answer
+    /// takes the drawn rays' sky (the strata's own is in their light already) and gives
+    /// the share hidden; `occlusion()` gives all the sky seen and the open direction.
+    fn with(&self, record: Record, asked: Asked) -> Record {
+        match asked {
+            Asked::Indirect => Record {
+                value: std::array::from_fn(|c| record.value[c] + self.drawn[c]),
+                extra: [self.hidden, 0.0, 0.0, 0.0, 0.0, 0.0],
+                ..record
+            },
+            Asked::Occlusion => {
+                let sky: [f32; 3] = std::array::from_fn(|c| self.missed[c] + self.drawn[c]);
+                Record {
+                    extra: [
+                        sky[0],
+                        sky[1],
+                        sky[2],
+                        self.dir[0],
+                        self.dir[1],
+                        self.dir[2],
+                    ],
+                    ..record
+                }
+            }
+        }
+    }
 }
 
 /// How many times at most a grid's points not yet reached are given records, after
@@ -210,6 +283,19 @@ struct Aim<'s> {
     bias: f32,
     mask: u32,
     asked: Asked,
+}
+
+impl Aim<'_> {
+    /// The call's ray from `org` along `dir`.
+    fn ray(&self, org: [f32; 3], dir: [f32; 3]) -> Ray {
+        Ray {
+            org,
+            dir,
+            tnear: self.bias,
+            tfar: self.maxdist,
+            mask: self.mask,
+        }
+    }
 }
 
 /// The rays a call has cast: by slot, what each brought (black where a hit is still to
@@ -291,28 +377,6 @@ fn clamp_neighbours(fresh: &mut [Fresh], from: usize, cached: &[Record], maxerro
     shrank
 }
 
-/// What a call's environment map gives a ray that meets nothing.
-struct Sky<'e> {
-    map: &'e Environment,
-    /// From the shader's space to the map's.
-    to_map: Matrix4,
-    /// The angle a ray stands for, as the map's footprint.
-    width: f32,
-}
-
-impl Sky<'_> {
-    fn along(&self, d: [f32; 3]) -> [f32; 3] {
-        let v = self
-            .to_map
-            .transform_vector(chiaro_math::Vector3::new(d[0], d[1], d[2]));
-        let Some([u, v, w]) = frame_around([v.x, v.y, v.z]) else {
-            return [0.0; 3];
-        };
-        let across = |a: [f32; 3]| a.map(|x| x * self.width);
-        crate::textures::environment_along(self.map, w, across(u), across(v))
-    }
-}
-
 impl Tracer<'_> {
     /// Whether diffuse rays may be cast from here: not past `Option "trace" "maxdepth"`
     /// nor the calling surface's `"maxdiffusedepth"`.
@@ -369,14 +433,20 @@ impl Tracer<'_> {
                 .textures
                 .environment_map(call, name, &frame.options.texture_path)
         });
+        let sampler = environment.as_ref().and_then(|loaded| {
+            let map = loaded.as_ref().as_ref().ok()?;
+            let name = settings.environment.as_deref().unwrap_or_default();
+            Some(self.scene.sampler(name, || Sampler::of(map)))
+        });
         let sky = environment.as_ref().and_then(|loaded| {
             let map = loaded.as_ref().as_ref().ok()?;
-            let to_map = chiaro_vm::RendererServices::space(frame, &settings.space)
-                .and_then(|m| m.inverse())
+            let from_map = chiaro_vm::RendererServices::space(frame, &settings.space)
                 .unwrap_or(Matrix4::IDENTITY);
             Some(Sky {
                 map,
-                to_map,
+                sampler: sampler.as_ref().and_then(|s| s.as_ref().as_ref()),
+                to_map: from_map.inverse().unwrap_or(Matrix4::IDENTITY),
+                from_map,
                 width: (std::f32::consts::TAU / strata.count() as f32).sqrt(),
             })
         });
@@ -388,12 +458,26 @@ impl Tracer<'_> {
             (&strata, sky.as_ref()),
             (&points, grid),
         );
+        for (at, first, comps) in [
+            (settings.sky_out, 0, 3),
+            (settings.dir_out, 3, 3),
+            (settings.hidden_out, 0, 1),
+        ] {
+            let Some(at) = at else { continue };
+            let mut values = vec![0.0; comps * n];
+            for (point, answer) in points.iter().zip(&answers) {
+                for k in 0..comps {
+                    values[k * n + point.lane] = answer.extra[first + k];
+                }
+            }
+            call.outputs.push((at, values));
+        }
         let Some((layout, out)) = call.result.as_mut() else {
             return;
         };
         let (plane, comps) = (layout.plane(n), layout.comps.min(3));
-        for (point, value) in points.iter().zip(answers) {
-            for (k, v) in value.iter().take(comps).enumerate() {
+        for (point, answer) in points.iter().zip(answers) {
+            for (k, v) in answer.value.iter().take(comps).enumerate() {
                 out[k * plane + point.lane] = *v;
             }
         }
@@ -408,7 +492,7 @@ impl Tracer<'_> {
         settings: &Settings<'_>,
         (strata, sky): (&Strata, Option<&Sky<'_>>),
         (points, grid): (&[Point], &chiaro_vm::Grid),
-    ) -> Vec<[f32; 3]> {
+    ) -> Vec<Estimate> {
         let attributes = self.prims[self.from].attributes;
         let number = |name: &str| match attributes.user.get(name) {
             Some(chiaro_vm::Answer::Floats(f)) => f.first().copied(),
@@ -489,22 +573,24 @@ impl Tracer<'_> {
             let before = fresh.len();
             for &i in &order {
                 let point = &points[i];
-                if cache.is_some() && blend(&local, i).answer().is_some() {
+                if cache.is_some() && blend(&local, i).enough() {
                     continue;
                 }
                 let Some(axes) = frame_around(point.n) else {
                     continue;
                 };
                 let start = rays.light.len();
-                self.cast_hemisphere(&aim, point, axes, &mut rays);
+                let open = self.cast_hemisphere(&aim, point, axes, &mut rays);
                 let size = point.p[2].abs() * pixel.0 + pixel.1;
                 let bounds = (LEAST_PIXELS * size, maxpixeldist * size);
-                let record = rays.brought(strata, axes, start).record(point.p, bounds);
+                let strata_record = rays.brought(strata, axes, start).record(point.p, bounds);
+                let record = open.with(strata_record, asked);
                 local.push(record);
                 fresh.push(Fresh {
                     point: i,
                     start,
                     bounds,
+                    open,
                     record,
                 });
             }
@@ -528,24 +614,41 @@ impl Tracer<'_> {
             for f in &mut fresh {
                 let axes = frame_around(points[f.point].n).unwrap_or([[0.0; 3]; 3]);
                 let radius = f.record.radius;
-                f.record = rays
+                let record = rays
                     .brought(strata, axes, f.start)
                     .record(f.record.p, f.bounds);
-                f.record.radius = radius;
+                f.record = Record {
+                    radius,
+                    ..f.open.with(record, asked)
+                };
             }
             local = fresh.iter().map(|f| f.record).collect();
         }
-        let answers: Vec<[f32; 3]> = if cache.is_some() {
+        let mut answers: Vec<Estimate> = if cache.is_some() {
             (0..points.len())
-                .map(|i| blend(&local, i).mean().unwrap_or([0.0; 3]))
+                .map(|i| blend(&local, i).mean().unwrap_or_default())
                 .collect()
         } else {
-            let mut answers = vec![[0.0; 3]; points.len()];
+            let mut answers = vec![Estimate::default(); points.len()];
             for f in &fresh {
-                answers[f.point] = f.record.value;
+                answers[f.point] = Estimate {
+                    value: f.record.value,
+                    extra: f.record.extra,
+                };
             }
             answers
         };
+        if settings.dir_out.is_some() {
+            for (answer, point) in answers.iter_mut().zip(points) {
+                let d = &mut answer.extra[3..6];
+                let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                if length > 0.0 {
+                    d.iter_mut().for_each(|x| *x /= length);
+                } else {
+                    d.copy_from_slice(&point.n);
+                }
+            }
+        }
         if let Some(cache) = &cache {
             let mut cache = cache.write().unwrap_or_else(|e| e.into_inner());
             for f in &fresh {
@@ -562,36 +665,80 @@ impl Tracer<'_> {
         point: &Point,
         axes: [[f32; 3]; 3],
         rays: &mut Cast<'s>,
-    ) {
+    ) -> Open {
         let key = hammersley::key(point.p, SALT);
-        for s in 0..aim.strata.count() {
+        let count = aim.strata.count();
+        let share = 1.0 / count as f32;
+        let mut open = Open::default();
+        let sums = aim.settings.sums_sky(aim.asked);
+        for s in 0..count {
             let dir = aim
                 .strata
                 .direction(axes, s, hammersley::jittered(key, s as u32));
-            let ray = Ray {
-                org: point.p,
-                dir,
-                tnear: aim.bias,
-                tfar: aim.maxdist,
-                mask: aim.mask,
-            };
+            let ray = aim.ray(point.p, dir);
+            // What the sky gives a ray of the strata that meets nothing: a white one's
+            // light where the call gives no map.
+            let seen = |d: [f32; 3]| aim.sky.map_or([1.0; 3], |s| s.seen(d, point.n));
             let (l, d) = match aim.asked {
                 Asked::Occlusion => match self.scene.intersect(&ray) {
                     Some(hit) => ([aim.settings.hides(hit.t, aim.maxdist); 3], hit.t),
-                    None => ([0.0; 3], f32::INFINITY),
+                    None => {
+                        if sums {
+                            let sky = seen(dir);
+                            (0..3).for_each(|c| open.missed[c] += share * sky[c]);
+                        }
+                        ([0.0; 3], f32::INFINITY)
+                    }
                 },
                 Asked::Indirect => match self.scene.meet(&ray, rays.light.len(), point.p) {
                     Some((m, t)) => {
                         rays.met.push(m);
                         ([0.0; 3], t)
                     }
-                    None => (aim.sky.map_or([0.0; 3], |s| s.along(dir)), f32::INFINITY),
+                    None => (aim.sky.map_or([0.0; 3], |_| seen(dir)), f32::INFINITY),
                 },
             };
-            rays.hits += usize::from(d.is_finite());
+            if d.is_finite() {
+                rays.hits += 1;
+                open.hidden += share;
+            } else {
+                (0..3).for_each(|c| open.dir[c] += dir[c]);
+            }
             rays.light.push(l);
             rays.distance.push(d);
         }
+        if let Some(sky) = aim.sky.filter(|s| sums && s.sampler.is_some()) {
+            open.drawn = self.draw_sky(aim, sky, point, count);
+        }
+        open
+    }
+
+    /// The sky that `count` rays drawn from the map's light see from `point` (each a
+    /// share of the mean, weighed as `Sky::seen` weighs them): those below its horizon or
+    /// meeting something within `"maxdist"` see none.
+    fn draw_sky(&self, aim: &Aim<'_>, sky: &Sky<'_>, point: &Point, count: usize) -> [f32; 3] {
+        let by = hammersley::rotation(point.p, SALT ^ 0x736b_7921);
+        let share = 1.0 / count as f32;
+        let mut seen = [0.0f32; 3];
+        let mut cast = 0;
+        for k in 0..count {
+            let square = hammersley::rotated(hammersley::base(k as u32, count as u32), by);
+            let Some(dir) = sky.draw(square) else {
+                continue;
+            };
+            let n = point.n;
+            if dir[0] * n[0] + dir[1] * n[1] + dir[2] * n[2] <= 0.0 {
+                continue;
+            }
+            cast += 1;
+            let ray = aim.ray(point.p, dir);
+            if self.scene.intersect(&ray).is_none() {
+                let light = sky.seen(dir, n);
+                (0..3).for_each(|c| seen[c] += share * light[c]);
+            }
+        }
+        self.scene.counts.traced.fetch_add(cast, Relaxed);
+        seen
     }
 
     /// Shades what diffuse rays met (`met`, each by its slot in `light`) and puts the

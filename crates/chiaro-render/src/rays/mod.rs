@@ -15,6 +15,7 @@ mod gather;
 mod hemisphere;
 mod indirect;
 pub(crate) mod sets;
+mod sky;
 mod trace;
 mod uniform;
 mod volumes;
@@ -209,6 +210,8 @@ pub(crate) struct RayScene {
     pub sets: TraceSets,
     /// The frame's irradiance caches.
     pub caches: crate::irradiance::Caches,
+    /// Where the light of each environment map the frame's diffuse rays read is, by name.
+    skies: std::sync::Mutex<std::collections::HashMap<String, Arc<Option<sky::Sampler>>>>,
 }
 
 /// Rays cast in a frame, counted once a call (not once a ray) by the calls that cast them.
@@ -645,10 +648,24 @@ impl RayScene {
                     .collect(),
                 sets,
                 caches: Default::default(),
+                skies: Default::default(),
             },
             report,
             printed,
         )
+    }
+
+    /// The sampler of the environment map `name`, made once a frame.
+    fn sampler(
+        &self,
+        name: &str,
+        make: impl FnOnce() -> Option<sky::Sampler>,
+    ) -> Arc<Option<sky::Sampler>> {
+        let mut skies = self.skies.lock().unwrap_or_else(|e| e.into_inner());
+        skies
+            .entry(name.to_owned())
+            .or_insert_with(|| Arc::new(make()))
+            .clone()
     }
 
     /// What every hit of `prim` gives, where they all give the same (`uniform`).

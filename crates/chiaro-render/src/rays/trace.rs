@@ -747,6 +747,7 @@ impl<'a> Tracer<'a> {
             grid: call.grid,
             globals: Vec::new(),
             said: Vec::new(),
+            outputs: Vec::new(),
         };
         self.trace(&mut traced, frame);
         call.result = traced.result.take();

@@ -385,7 +385,10 @@ impl Lower<'_, '_> {
                 .get(i)
                 .or_else(|| formals.last().filter(|f| f.repeat))
                 .copied();
-            if formal.is_some_and(|f| f.output) {
+            let option_written = i > 0
+                && matches!(&args[i - 1].kind, ExprKind::Str(name)
+                    if crate::builtins::writes_option(b.name, name));
+            if formal.is_some_and(|f| f.output) || option_written {
                 if let Some(var) = self.facts.vars.get(&a.id).cloned() {
                     self.written(&var);
                 }

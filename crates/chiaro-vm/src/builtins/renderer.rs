@@ -148,7 +148,7 @@ pub(super) fn with_call<T>(
             _ => 0,
         })
         .collect();
-    let (answered, said) = {
+    let (answered, said, outputs) = {
         // Borrowed field by field, so the services can be called while the registers are read.
         let Exec {
             shader,
@@ -195,10 +195,24 @@ pub(super) fn with_call<T>(
             grid,
             globals,
             said: Vec::new(),
+            outputs: Vec::new(),
         };
         let answered = answer(&mut **services, &mut call);
-        (answered, call.said)
+        (answered, call.said, call.outputs)
     };
+    let n = ex.n;
+    for (at, values) in outputs {
+        let Some(&target) = args.get(at) else {
+            continue;
+        };
+        match ex.layout(target).comps {
+            1 if values.len() >= n => super::write_arg::<1>(ex, target, |i, _| [values[i]]),
+            3 if values.len() >= 3 * n => super::write_arg::<3>(ex, target, |i, _| {
+                std::array::from_fn(|c| values[c * n + i])
+            }),
+            _ => {}
+        }
+    }
     if !said.is_empty() && ex.first_report(import) {
         let points = ex.mask.count();
         for s in said {
