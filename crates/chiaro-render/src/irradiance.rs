@@ -14,9 +14,21 @@
 //! A frame's caches are shared by the threads that shade it: which points become records
 //! depends on the order buckets are shaded in, as in PRMan and Pixie (below the noise of
 //! the records' own samples).
+//!
+//! A cache with a `"handle"` and a `"filemode"` of `"r"` starts from the records of that
+//! file, and of `"w"` is written to it when the frame is done (`"rw"` both), so a later
+//! frame, or another shot of the same world, reads what this one worked out. The file is
+//! Chiaro's own: the line `chiaro irradiance cache 1`, the number of records (a 64-bit
+//! little-endian integer), then each record as 34 little-endian 32-bit floats (position,
+//! normal, radius, value, rotation and translation gradients by channel, the six extras),
+//! in world space, so the camera may move between the frame that writes it and the one
+//! that reads it.
 
 use std::collections::HashMap;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, RwLock};
+
+use chiaro_math::{Matrix4, Point3, Vector3};
 
 /// One worked-out answer.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -274,10 +286,102 @@ pub(crate) struct Key {
     pub handle: String,
 }
 
-/// A frame's caches.
+/// Where a cache is written when the frame is done, and how its records reach world space.
+#[derive(Clone)]
+pub(crate) struct Written {
+    pub path: PathBuf,
+    pub to_world: Matrix4,
+}
+
+/// A frame's caches, and the files some are to be written to.
 #[derive(Default)]
 pub(crate) struct Caches {
     caches: Mutex<HashMap<Key, Arc<RwLock<Cache>>>>,
+    written: Mutex<HashMap<Key, Written>>,
+}
+
+/// The first line of a cache file.
+const HEADER: &[u8] = b"chiaro irradiance cache 1\n";
+
+/// A record's floats in a file.
+const FLOATS: usize = 34;
+
+/// `m` applied to a record: its position as a point, its normal, gradients and open
+/// direction as directions (the camera's move being rigid).
+fn moved(r: &Record, m: &Matrix4) -> Record {
+    let vector = |v: [f32; 3]| {
+        let w = m.transform_vector(Vector3::new(v[0], v[1], v[2]));
+        [w.x, w.y, w.z]
+    };
+    let p = m.transform_point(Point3::new(r.p[0], r.p[1], r.p[2]));
+    let dir = vector([r.extra[3], r.extra[4], r.extra[5]]);
+    Record {
+        p: [p.x, p.y, p.z],
+        n: vector(r.n),
+        rotation: r.rotation.map(vector),
+        translation: r.translation.map(vector),
+        extra: [r.extra[0], r.extra[1], r.extra[2], dir[0], dir[1], dir[2]],
+        ..*r
+    }
+}
+
+impl Cache {
+    /// Writes the records to `path`, moved by `to_world`.
+    pub fn write(&self, path: &Path, to_world: &Matrix4) -> std::io::Result<()> {
+        let mut bytes = Vec::with_capacity(HEADER.len() + 8 + self.records.len() * FLOATS * 4);
+        bytes.extend_from_slice(HEADER);
+        bytes.extend_from_slice(&(self.records.len() as u64).to_le_bytes());
+        for r in &self.records {
+            let r = moved(r, to_world);
+            let floats = r.p.iter().chain(&r.n).chain(std::iter::once(&r.radius));
+            let floats = floats
+                .chain(&r.value)
+                .chain(r.rotation.iter().flatten())
+                .chain(r.translation.iter().flatten())
+                .chain(&r.extra);
+            for f in floats {
+                bytes.extend_from_slice(&f.to_le_bytes());
+            }
+        }
+        std::fs::write(path, bytes)
+    }
+
+    /// The records of the file at `path`, moved by `from_world` and filed for `maxerror`.
+    pub fn read(path: &Path, from_world: &Matrix4, maxerror: f32) -> Result<Cache, String> {
+        let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+        let body = bytes
+            .strip_prefix(HEADER)
+            .ok_or("it is not a Chiaro irradiance cache")?;
+        let (count, body) = body.split_at_checked(8).ok_or("it ends before its count")?;
+        let count = u64::from_le_bytes(count.try_into().unwrap_or_default()) as usize;
+        if body.len() != count.saturating_mul(FLOATS * 4) {
+            return Err(format!(
+                "it says {count} records but holds {} bytes of them",
+                body.len()
+            ));
+        }
+        let mut cache = Cache::default();
+        for chunk in body.chunks_exact(FLOATS * 4) {
+            let f: Vec<f32> = chunk
+                .chunks_exact(4)
+                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                .collect();
+            let three = |at: usize| [f[at], f[at + 1], f[at + 2]];
+            let record = Record {
+                p: three(0),
+                n: three(3),
+                radius: f[6],
+                value: three(7),
+                rotation: [three(10), three(13), three(16)],
+                translation: [three(19), three(22), three(25)],
+                extra: [f[28], f[29], f[30], f[31], f[32], f[33]],
+            };
+            if f.iter().all(|x| x.is_finite()) && record.radius > 0.0 {
+                cache.insert(moved(&record, from_world), maxerror);
+            }
+        }
+        Ok(cache)
+    }
 }
 
 impl Caches {
@@ -295,6 +399,37 @@ impl Caches {
     pub fn all(&self) -> Vec<(Key, Arc<RwLock<Cache>>)> {
         let caches = self.caches.lock().unwrap_or_else(|e| e.into_inner());
         caches.iter().map(|(k, c)| (k.clone(), c.clone())).collect()
+    }
+
+    /// Has the cache of `key` written to a file when the frame is done.
+    pub fn write_when_done(&self, key: &Key, written: Written) {
+        let mut files = self.written.lock().unwrap_or_else(|e| e.into_inner());
+        files.entry(key.clone()).or_insert(written);
+    }
+
+    /// Writes the caches that asked to be written; what went wrong with each file.
+    pub fn write_files(&self) -> Vec<String> {
+        let files = self.written.lock().unwrap_or_else(|e| e.into_inner());
+        let mut problems = Vec::new();
+        for (key, written) in files.iter() {
+            let Some(cache) = self
+                .caches
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .get(key)
+                .cloned()
+            else {
+                continue;
+            };
+            let cache = cache.read().unwrap_or_else(|e| e.into_inner());
+            if let Err(e) = cache.write(&written.path, &written.to_world) {
+                problems.push(format!(
+                    "cannot write the irradiance cache {} ({e})",
+                    written.path.display()
+                ));
+            }
+        }
+        problems
     }
 }
 
@@ -368,6 +503,35 @@ mod tests {
         let n = [0.1f32.sin(), 0.0, 0.1f32.cos()];
         let v = r.extrapolated([0.0; 3], n);
         assert!((v[0] - (0.5 + 0.2 * 0.1f32.sin())).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_cache_written_to_a_file_reads_back_where_the_camera_moved() {
+        let mut cache = Cache::default();
+        let mut r = record([1.0, 2.0, 3.0], 0.25);
+        r.translation[1] = [0.5, 0.0, 0.0];
+        r.extra = [0.1, 0.2, 0.3, 0.0, 1.0, 0.0];
+        cache.insert(r, 0.5);
+        let path = std::env::temp_dir().join(format!("chiaro-irr-{}.irr", std::process::id()));
+        let turn = Matrix4::rotate(90.0, 0.0, 0.0, 1.0);
+        cache.write(&path, &turn).expect("written");
+        let back = Cache::read(&path, &turn.inverse().expect("a turn"), 0.5).expect("read");
+        let _ = std::fs::remove_file(&path);
+        let got = back.records[0];
+        for (a, b) in got
+            .p
+            .iter()
+            .chain(&got.translation[1])
+            .chain(&got.extra)
+            .zip(r.p.iter().chain(&r.translation[1]).chain(&r.extra))
+        {
+            assert!((a - b).abs() < 1e-5, "{got:?}");
+        }
+        assert_eq!(got.value, r.value);
+        std::fs::write(&path, b"chiaro irradiance cache 1\n\x05\0\0\0\0\0\0\0").expect("written");
+        let short = Cache::read(&path, &Matrix4::IDENTITY, 0.5);
+        let _ = std::fs::remove_file(&path);
+        assert!(short.err().is_some_and(|e| e.contains("says 5 records")));
     }
 
     #[test]

@@ -121,6 +121,17 @@ impl Texturing {
         self.tiles.stats()
     }
 
+    /// Where a file the renderer makes by `name` goes: in the output folder, unless the
+    /// name is a path of its own.
+    pub(crate) fn output_file(&self, name: &str) -> PathBuf {
+        self.made.join(name)
+    }
+
+    /// The file `name` means, found as textures are (`find`).
+    pub(crate) fn found(&self, name: &str, path: &[String]) -> Option<PathBuf> {
+        self.find(name, path)
+    }
+
     /// The file a texture's name means: the name itself where it is a path that exists,
     /// else the first of the output folder, the folders of `path` (the search path) and
     /// the scenes' folders that holds it.

@@ -454,6 +454,9 @@ impl Renderer {
             stats.rays = scene.counts.traced.load(Ordering::Relaxed);
             stats.ray_hits = scene.counts.hits.load(Ordering::Relaxed);
             stats.shadow_rays = scene.counts.shadow.load(Ordering::Relaxed);
+            for problem in scene.caches.write_files() {
+                ctx.warning("REN0105", problem);
+            }
             let caches = scene.caches.all();
             stats.irradiance_caches = caches.len();
             stats.irradiance_records = caches

@@ -1148,7 +1148,8 @@ fn gather_finds_the_form_factor_of_a_disk() {
 /// 0.3, which stays within that of the brute-force answer (mean 0.01) with a seventeenth
 /// of the rays; `indirectdiffuse()` is the form factor times the disk's colour, its hits
 /// shaded by "constant". On the plane beside a wall, half of every hemisphere is hidden
-/// (the wall's being finite takes 0.003 from it).
+/// (the wall's being finite takes 0.003 from it). A cache written to its `"handle"` file
+/// answers a later frame without a ray.
 #[test]
 fn occlusion_finds_form_factors_and_the_cache_keeps_within_its_error() {
     let (out, _, stats) = run_with("rays/occlusion", "rays-occlusion", &["--stats"], &[]);
@@ -1221,6 +1222,30 @@ fn occlusion_finds_form_factors_and_the_cache_keeps_within_its_error() {
     }
     let mean = total / wall.px.len() as f32;
     assert!((mean - 0.5).abs() < 0.004, "beside the wall, {mean} hidden");
+    // A cache written to a file and read back answers the next frame alone, each point
+    // now blending every record near it where the frame that wrote them had only those
+    // made before it (0.008 apart at most).
+    assert!(out.join("disk.irr").is_file(), "the cache file is written");
+    let (written, read) = (
+        read_float_tiff(&out.join("written.tif")),
+        read_float_tiff(&out.join("read.tif")),
+    );
+    let apart = written
+        .px
+        .iter()
+        .zip(&read.px)
+        .map(|(a, b)| (a[0] - b[0]).abs())
+        .fold(0.0f32, f32::max);
+    assert!(apart < 0.02, "the cache read back strays {apart}");
+    let reading = stats
+        .split("frame ")
+        .find(|f| f.starts_with("6:"))
+        .expect("frame 6's figures");
+    assert!(
+        rays(5) > 1000.0 && !reading.contains("  rays "),
+        "{} rays writing the cache; reading it: {reading}",
+        rays(5)
+    );
 }
 
 #[test]

@@ -10,7 +10,8 @@
 //! already worked out reads them, the others in the grid's order become records, so a
 //! floor needs a few hundred hemispheres where it has tens of thousands of points.
 //! `"maxpixeldist"` bounds a record's reach in pixels where it is. A `maxerror` of 0
-//! works out every point (the brute-force answer).
+//! works out every point (the brute-force answer). `"handle"` and `"filemode"` keep a
+//! cache in a file between frames (`irradiance.rs`).
 //!
 //! Of the optional parameters, `"bias"`, `"maxdist"`, `"coneangle"`, `"distribution"`,
 //! `"samplebase"` (PRMan's jitter of the rays' origins, heeded as nought), `"label"`,
@@ -457,6 +458,7 @@ impl Tracer<'_> {
             &settings,
             (&strata, sky.as_ref()),
             (&points, grid),
+            &mut call.said,
         );
         for (at, first, comps) in [
             (settings.sky_out, 0, 3),
@@ -492,6 +494,7 @@ impl Tracer<'_> {
         settings: &Settings<'_>,
         (strata, sky): (&Strata, Option<&Sky<'_>>),
         (points, grid): (&[Point], &chiaro_vm::Grid),
+        said: &mut Vec<String>,
     ) -> Vec<Estimate> {
         let attributes = self.prims[self.from].attributes;
         let number = |name: &str| match attributes.user.get(name) {
@@ -514,8 +517,12 @@ impl Tracer<'_> {
         let maxdist = settings.reach.far(first);
         let cache = (maxerror > 0.0).then(|| {
             let handle = text("irradiance:handle").unwrap_or_default();
-            let key = settings.key(asked, strata, maxdist, handle);
-            self.scene.caches.get(&key, Default::default)
+            let mode = text("irradiance:filemode").unwrap_or_default();
+            let key = settings.key(asked, strata, maxdist, handle.clone());
+            if handle.is_empty() || mode.is_empty() {
+                return self.scene.caches.get(&key, Default::default);
+            }
+            self.cache_file(frame, (&key, &handle, &mode), maxerror, said)
         });
         // What the frame's records say at each point.
         let (lo, hi) = points.iter().fold(
@@ -656,6 +663,47 @@ impl Tracer<'_> {
             }
         }
         answers
+    }
+
+    /// The cache of `key`, kept in the file `handle` as `mode` says (`"r"`, `"w"`,
+    /// `"rw"`): read when first asked for, written when the frame is done. What cannot be
+    /// read is said and the cache starts empty.
+    fn cache_file(
+        &self,
+        frame: &mut FrameServices<'_>,
+        (key, handle, mode): (&Key, &str, &str),
+        maxerror: f32,
+        said: &mut Vec<String>,
+    ) -> std::sync::Arc<std::sync::RwLock<crate::irradiance::Cache>> {
+        let from_world =
+            chiaro_vm::RendererServices::space(frame, "world").unwrap_or(Matrix4::IDENTITY);
+        let to_world = from_world.inverse().unwrap_or(Matrix4::IDENTITY);
+        let textures = frame.textures;
+        let path = &frame.options.texture_path;
+        let mut problem = None;
+        let cache = self.scene.caches.get(key, || {
+            if !mode.contains('r') {
+                return Default::default();
+            }
+            let file = textures.output_file(handle);
+            let found = textures.found(handle, path).unwrap_or(file);
+            crate::irradiance::Cache::read(&found, &from_world, maxerror).unwrap_or_else(|why| {
+                problem = Some(format!(
+                    "cannot read the irradiance cache {} ({why}): it starts empty",
+                    found.display()
+                ));
+                Default::default()
+            })
+        });
+        said.extend(problem);
+        if mode.contains('w') {
+            let written = crate::irradiance::Written {
+                path: textures.output_file(handle),
+                to_world,
+            };
+            self.scene.caches.write_when_done(key, written);
+        }
+        cache
     }
 
     /// Casts a point's rays, adding what each brought and how far it went to `rays`.
