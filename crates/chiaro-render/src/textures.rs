@@ -252,22 +252,15 @@ impl Texturing {
 
     /// The environment map `name`, found as textures are and read once, for the
     /// directions of rays that meet nothing (`occlusion()`'s and `indirectdiffuse()`'s);
-    /// `None` (said, as the call's) where it cannot be had.
+    /// `None` (said, as the call's, with what it does `instead`) where it cannot be had.
     pub(crate) fn environment_map(
         &self,
         call: &mut RendererCall<'_>,
-        name: &str,
-        path: &[String],
+        (name, path): (&str, &[String]),
+        instead: &str,
     ) -> Option<Arc<Result<Environment, String>>> {
         let load = |file: &Path| Environment::open(file, &self.tiles);
-        self.open(
-            call,
-            &self.environments,
-            name,
-            path,
-            load,
-            "rays that meet nothing bring no light",
-        )
+        self.open(call, &self.environments, name, path, load, instead)
     }
 
     /// Answers a lookup into the call's result (float or colour) from the file its first

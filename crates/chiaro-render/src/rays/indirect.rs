@@ -429,10 +429,14 @@ impl Tracer<'_> {
                 })
             })
             .collect();
+        // Without its map, occlusion()'s sky is the white one it gives where none is named.
+        let instead = match asked {
+            Asked::Occlusion => "the sky is taken to be white",
+            Asked::Indirect => "rays that meet nothing bring no light",
+        };
         let environment = settings.environment.as_deref().and_then(|name| {
-            frame
-                .textures
-                .environment_map(call, name, &frame.options.texture_path)
+            let path = &frame.options.texture_path;
+            frame.textures.environment_map(call, (name, path), instead)
         });
         let sampler = environment.as_ref().and_then(|loaded| {
             let map = loaded.as_ref().as_ref().ok()?;
