@@ -76,6 +76,8 @@ const PREDECLARED: &[(&str, &str)] = &[
     ("maxdepth", "uniform integer"),
     ("maxerror", "uniform float"),
     ("maxpixeldist", "uniform float"),
+    ("handle", "uniform string"),
+    ("filemode", "uniform string"),
     ("emit", "uniform integer"),
     // Attributes.
     ("sphere", "uniform float"),

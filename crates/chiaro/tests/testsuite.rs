@@ -1149,10 +1149,15 @@ fn gather_finds_the_form_factor_of_a_disk() {
 /// of the rays; `indirectdiffuse()` is the form factor times the disk's colour, its hits
 /// shaded by "constant". On the plane beside a wall, half of every hemisphere is hidden
 /// (the wall's being finite takes 0.003 from it). A cache written to its `"handle"` file
-/// answers a later frame without a ray.
+/// answers a later frame without a ray. `"hitsides"` passes through the sides not asked
+/// for.
 #[test]
 fn occlusion_finds_form_factors_and_the_cache_keeps_within_its_error() {
     let (out, _, stats) = run_with("rays/occlusion", "rays-occlusion", &["--stats"], &[]);
+    assert!(
+        !stats.contains("warning") && !stats.contains("error"),
+        "the scene reported: {stats}"
+    );
     let brute = read_float_tiff(&out.join("brute.tif"));
     let cached = read_float_tiff(&out.join("cached.tif"));
     let indirect = read_float_tiff(&out.join("indirect.tif"));
@@ -1245,6 +1250,17 @@ fn occlusion_finds_form_factors_and_the_cache_keeps_within_its_error() {
         rays(5) > 1000.0 && !reading.contains("  rays "),
         "{} rays writing the cache; reading it: {reading}",
         rays(5)
+    );
+    // `"hitsides"`: the plane's rays meet the disk's back.
+    let (back, front) = (
+        read_float_tiff(&out.join("back.tif")),
+        read_float_tiff(&out.join("front.tif")),
+    );
+    let (mean, _) = errors(&back, 0, 1.0);
+    assert!(mean < 0.01, "the disk's back: mean error {mean}");
+    assert!(
+        front.px.iter().all(|p| p[0] == 0.0),
+        "its front is passed through"
     );
 }
 

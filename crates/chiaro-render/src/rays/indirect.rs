@@ -15,7 +15,7 @@
 //!
 //! Of the optional parameters, `"bias"`, `"maxdist"`, `"coneangle"`, `"distribution"`,
 //! `"samplebase"` (PRMan's jitter of the rays' origins, heeded as nought), `"label"`,
-//! `"subset"`, `"hitmode"`, `"environmentmap"`, `"environmentspace"`, `"falloff"`,
+//! `"subset"`, `"hitmode"`, `"hitsides"`, `"environmentmap"`, `"environmentspace"`, `"falloff"`,
 //! `"falloffmode"`, `"maxerror"` and `"maxpixeldist"` are heeded; the others are said once.
 
 use chiaro_bvh::Ray;
@@ -30,7 +30,7 @@ use super::trace::{batches, unheeded, Met, Reach, BATCH};
 use super::Tracer;
 use crate::calls::{optional, visited, Param};
 use crate::hammersley;
-use crate::irradiance::{Blend, Estimate, Key, Record};
+use crate::irradiance::{Blend, Estimate, Key, Record, Sorted};
 use crate::scene::FrameServices;
 
 /// Which of the two a call is.
@@ -92,6 +92,16 @@ struct Settings<'a> {
     sky_out: Option<usize>,
     dir_out: Option<usize>,
     hidden_out: Option<usize>,
+    /// `"hitsides"`: the sides of surfaces the rays meet (the others they pass through).
+    sides: Sides,
+}
+
+/// Which sides of the surfaces they meet diffuse rays stop at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Sides {
+    Both,
+    Front,
+    Back,
 }
 
 impl<'a> Settings<'a> {
@@ -109,6 +119,7 @@ impl<'a> Settings<'a> {
             sky_out: None,
             dir_out: None,
             hidden_out: None,
+            sides: Sides::Both,
         }
     }
 
@@ -139,6 +150,12 @@ impl<'a> Settings<'a> {
                 ("occlusion", None) if asked == Asked::Indirect && comps == 1 => {
                     settings.hidden_out = Some(at)
                 }
+                ("hitsides", Some("both")) => settings.sides = Sides::Both,
+                ("hitsides", Some("front")) => settings.sides = Sides::Front,
+                ("hitsides", Some("back")) => settings.sides = Sides::Back,
+                ("hitsides", other) => call.said.push(format!(
+                    "{function}() knows the hit sides \"front\", \"back\" and \"both\", not {other:?}: its rays meet both"
+                )),
                 ("coneangle", None) => settings.cone = first(&param),
                 ("distribution", Some("cosine")) => settings.spread = Spread::Cosine,
                 ("distribution", Some("uniform")) => settings.spread = Spread::Uniform,
@@ -181,7 +198,8 @@ impl<'a> Settings<'a> {
         Key {
             function: asked.name(),
             settings: format!(
-                "{} {} {} {:?} {} {:?} {:?} {:?} {} {:?}",
+                "{:?} {} {} {} {:?} {} {:?} {:?} {:?} {} {:?}",
+                self.sides,
                 self.sky_out.is_some() || self.dir_out.is_some(),
                 strata.count(),
                 self.cone,
@@ -541,11 +559,12 @@ impl Tracer<'_> {
         let near: Vec<Record> = cache.as_ref().map_or(Vec::new(), |c| {
             c.read().unwrap_or_else(|e| e.into_inner()).within(lo, hi)
         });
+        let near = Sorted::new(near, maxerror);
         let cached: Vec<Blend> = points
             .iter()
             .map(|q| {
                 let mut blend = Blend::default();
-                blend.add_all(&near, q.p, q.n, maxerror);
+                blend.add_sorted(&near, q.p, q.n, maxerror);
                 blend
             })
             .collect();
@@ -608,7 +627,7 @@ impl Tracer<'_> {
             if cache.is_none() || fresh.len() == before {
                 break;
             }
-            if !clamp_neighbours(&mut fresh, before, &near, maxerror) {
+            if !clamp_neighbours(&mut fresh, before, near.records(), maxerror) {
                 break;
             }
             local = fresh.iter().map(|f| f.record).collect();
@@ -732,7 +751,7 @@ impl Tracer<'_> {
             // light where the call gives no map.
             let seen = |d: [f32; 3]| aim.sky.map_or([1.0; 3], |s| s.seen(d, point.n));
             let (l, d) = match aim.asked {
-                Asked::Occlusion => match self.scene.intersect(&ray) {
+                Asked::Occlusion => match self.sided(&ray, aim.settings.sides) {
                     Some(hit) => ([aim.settings.hides(hit.t, aim.maxdist); 3], hit.t),
                     None => {
                         if sums {
@@ -742,13 +761,15 @@ impl Tracer<'_> {
                         ([0.0; 3], f32::INFINITY)
                     }
                 },
-                Asked::Indirect => match self.scene.meet(&ray, rays.light.len(), point.p) {
-                    Some((m, t)) => {
-                        rays.met.push(m);
-                        ([0.0; 3], t)
+                Asked::Indirect => {
+                    match self.meet_sided(&ray, aim.settings.sides, rays.light.len(), point.p) {
+                        Some((m, t)) => {
+                            rays.met.push(m);
+                            ([0.0; 3], t)
+                        }
+                        None => (aim.sky.map_or([0.0; 3], |_| seen(dir)), f32::INFINITY),
                     }
-                    None => (aim.sky.map_or([0.0; 3], |_| seen(dir)), f32::INFINITY),
-                },
+                }
             };
             if d.is_finite() {
                 rays.hits += 1;
@@ -784,13 +805,61 @@ impl Tracer<'_> {
             }
             cast += 1;
             let ray = aim.ray(point.p, dir);
-            if self.scene.intersect(&ray).is_none() {
+            if self.sided(&ray, aim.settings.sides).is_none() {
                 let light = sky.seen(dir, n);
                 (0..3).for_each(|c| seen[c] += share * light[c]);
             }
         }
         self.scene.counts.traced.fetch_add(cast, Relaxed);
         seen
+    }
+
+    /// The nearest hit along `ray` on a side of a surface that `sides` stops at: the
+    /// others are passed through, as PRMan's `"hitsides"` asks. A surface's front is the
+    /// side its normal (after `Orientation`) points to.
+    fn sided(&self, ray: &Ray, sides: Sides) -> Option<chiaro_bvh::Hit> {
+        if sides == Sides::Both {
+            return self.scene.intersect(ray);
+        }
+        let mut on = *ray;
+        for _ in 0..super::trace::MOST_LAYERS {
+            let hit = self.scene.intersect(&on)?;
+            let (ng, prim) = self.scene.normal_at(&hit);
+            let p = &self.prims[prim];
+            let normals = p
+                .object_to_camera
+                .inverse()
+                .unwrap_or(Matrix4::IDENTITY)
+                .transpose();
+            let n = normals.transform_vector(chiaro_math::Vector3::new(ng[0], ng[1], ng[2]));
+            let facing = n.x * ray.dir[0] + n.y * ray.dir[1] + n.z * ray.dir[2];
+            let front = (facing < 0.0) != p.attributes.inside;
+            if front == (sides == Sides::Front) {
+                return Some(hit);
+            }
+            on.tnear = hit.t + hit.t.abs() * super::trace::PAST;
+        }
+        None
+    }
+
+    /// `sided`, the hit made ready to shade (`RayScene::meet`).
+    fn meet_sided<'s>(
+        &'s self,
+        ray: &Ray,
+        sides: Sides,
+        lane: usize,
+        origin: [f32; 3],
+    ) -> Option<(Met<'s>, f32)> {
+        if sides == Sides::Both {
+            return self.scene.meet(ray, lane, origin);
+        }
+        let hit = self.sided(ray, sides)?;
+        let exact = Ray {
+            tnear: hit.t * (1.0 - super::trace::PAST),
+            tfar: hit.t * (1.0 + super::trace::PAST),
+            ..*ray
+        };
+        self.scene.meet(&exact, lane, origin)
     }
 
     /// Shades what diffuse rays met (`met`, each by its slot in `light`) and puts the

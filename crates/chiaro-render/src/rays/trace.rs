@@ -201,6 +201,24 @@ impl RayScene {
             })
     }
 
+    /// The geometric normal of the surface where `hit` is, in its primitive's object
+    /// space (as diced, before any displacement), and the primitive's place.
+    pub(super) fn normal_at(&self, hit: &Hit) -> ([f32; 3], usize) {
+        let object = self.object(hit);
+        let p = &object.grids[hit.primitive as usize].piece;
+        let u = p.u[0] + hit.u * (p.u[1] - p.u[0]);
+        let v = p.v[0] + hit.v * (p.v[1] - p.v[0]);
+        let region = Region {
+            of: p,
+            u: [u, u],
+            v: [v, v],
+        };
+        let (d, _) = chiaro_geom::Piece::dice_blocks(&[region], 1);
+        let ng = [d.ng[0], d.ng[1], d.ng[2]];
+        d.recycle();
+        (ng, object.prim)
+    }
+
     /// Whether a hit is on a part of its primitive that its trim (if any) keeps.
     fn kept(&self, hit: &Hit) -> bool {
         let p = &self.object(hit).grids[hit.primitive as usize].piece;
