@@ -7,28 +7,31 @@
 //!
 //! Where the calling primitive's `Attribute "irradiance" "maxerror"` (or the call's) is
 //! above nought, the answers are cached (`irradiance.rs`): a point within reach of records
-//! already worked out reads them, the others in the grid's order become records, so a
-//! floor needs a few hundred hemispheres where it has tens of thousands of points.
+//! already worked out reads them, the others become records (`records.rs`), so a floor
+//! needs a few hundred hemispheres where it has tens of thousands of points.
 //! `"maxpixeldist"` bounds a record's reach in pixels where it is. A `maxerror` of 0
 //! works out every point (the brute-force answer). `"handle"` and `"filemode"` keep a
 //! cache in a file between frames (`irradiance.rs`).
 //!
-//! Of the optional parameters, `"bias"`, `"maxdist"`, `"coneangle"`, `"distribution"`,
-//! `"samplebase"` (PRMan's jitter of the rays' origins, heeded as nought), `"label"`,
-//! `"subset"`, `"hitmode"`, `"hitsides"`, `"environmentmap"`, `"environmentspace"`, `"falloff"`,
-//! `"falloffmode"`, `"maxerror"` and `"maxpixeldist"` are heeded; the others are said once.
+//! Of the optional parameters (read in `diffuse.rs`), `"bias"`, `"maxdist"`,
+//! `"coneangle"`, `"distribution"`, `"samplebase"` (PRMan's jitter of the rays' origins,
+//! heeded as nought), `"label"`, `"subset"`, `"hitmode"`, `"hitsides"`,
+//! `"environmentmap"`, `"environmentspace"`, `"falloff"`, `"falloffmode"`, `"maxerror"` and
+//! `"maxpixeldist"` are heeded; the others are said once.
 
 use chiaro_bvh::Ray;
 use chiaro_math::Matrix4;
 use chiaro_vm::RendererCall;
 use std::sync::atomic::Ordering::Relaxed;
 
-use super::cone::{frame_around, Spread};
+use super::cone::frame_around;
+use super::diffuse::{Settings, Sides};
 use super::hemisphere::{Brought, Strata};
+use super::records::{clamp_neighbours, inside_out, Fresh, Open, Point};
 use super::sky::{Sampler, Sky};
-use super::trace::{batches, unheeded, Met, Reach, BATCH};
+use super::trace::{batches, Met, BATCH};
 use super::Tracer;
-use crate::calls::{optional, visited, Param};
+use crate::calls::visited;
 use crate::hammersley;
 use crate::irradiance::{Blend, Estimate, Key, Record, Sorted};
 use crate::scene::FrameServices;
@@ -41,7 +44,7 @@ pub(crate) enum Asked {
 }
 
 impl Asked {
-    fn name(self) -> &'static str {
+    pub(super) fn name(self) -> &'static str {
         match self {
             Asked::Occlusion => "occlusion",
             Asked::Indirect => "indirectdiffuse",
@@ -65,229 +68,6 @@ const MAXPIXELDIST: f32 = 20.0;
 /// The least validity radius of a record, in pixels where it is: in a crease, where what
 /// the rays meet is near, records stop growing more numerous than the points.
 const LEAST_PIXELS: f32 = 1.5;
-
-/// How a hit's distance weakens what it hides (`"falloff"`, `"falloffmode"`).
-#[derive(Clone, Copy)]
-enum Falloff {
-    None,
-    /// `exp(-falloff × distance)`.
-    Exponential(f32),
-    /// `(1 - distance / maxdist) ^ falloff`.
-    Polynomial(f32),
-}
-
-/// A call's settings.
-struct Settings<'a> {
-    reach: Reach<'a>,
-    cone: f32,
-    spread: Spread,
-    falloff: Falloff,
-    environment: Option<String>,
-    space: String,
-    maxerror: Option<f32>,
-    maxpixeldist: Option<f32>,
-    /// The places of the output parameters' variables among the call's arguments:
-    /// `occlusion()`'s `"environmentcolor"` and `"environmentdir"`, `indirectdiffuse()`'s
-    /// `"occlusion"`.
-    sky_out: Option<usize>,
-    dir_out: Option<usize>,
-    hidden_out: Option<usize>,
-    /// `"hitsides"`: the sides of surfaces the rays meet (the others they pass through).
-    sides: Sides,
-}
-
-/// Which sides of the surfaces they meet diffuse rays stop at.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Sides {
-    Both,
-    Front,
-    Back,
-}
-
-impl<'a> Settings<'a> {
-    /// PRMan's defaults: the whole hemisphere, cosine-weighted, to infinity.
-    fn new() -> Settings<'a> {
-        Settings {
-            reach: Reach::new(),
-            cone: std::f32::consts::FRAC_PI_2,
-            spread: Spread::Cosine,
-            falloff: Falloff::None,
-            environment: None,
-            space: "world".into(),
-            maxerror: None,
-            maxpixeldist: None,
-            sky_out: None,
-            dir_out: None,
-            hidden_out: None,
-            sides: Sides::Both,
-        }
-    }
-
-    /// Whether the sky is summed: for `indirectdiffuse()`, and for `occlusion()` where its
-    /// `"environmentcolor"` is asked for.
-    fn sums_sky(&self, asked: Asked) -> bool {
-        asked == Asked::Indirect || self.sky_out.is_some()
-    }
-
-    fn of(call: &mut RendererCall<'a>, asked: Asked) -> Settings<'a> {
-        let mut settings = Settings::new();
-        let (mut falloff, mut mode) = (0.0, 0.0);
-        let function = asked.name();
-        let first = |p: &Param<'_>| p.value.get::<1>(0)[0];
-        for (k, param) in optional(&call.args, &call.strings, 3)
-            .into_iter()
-            .enumerate()
-        {
-            let at = 3 + 2 * k + 1;
-            let comps = call.args.get(at).map_or(0, |(l, _)| l.comps);
-            match (param.name.as_str(), param.text.as_deref()) {
-                ("environmentcolor", None) if asked == Asked::Occlusion && comps == 3 => {
-                    settings.sky_out = Some(at)
-                }
-                ("environmentdir", None) if asked == Asked::Occlusion && comps == 3 => {
-                    settings.dir_out = Some(at)
-                }
-                ("occlusion", None) if asked == Asked::Indirect && comps == 1 => {
-                    settings.hidden_out = Some(at)
-                }
-                ("hitsides", Some("both")) => settings.sides = Sides::Both,
-                ("hitsides", Some("front")) => settings.sides = Sides::Front,
-                ("hitsides", Some("back")) => settings.sides = Sides::Back,
-                ("hitsides", other) => call.said.push(format!(
-                    "{function}() knows the hit sides \"front\", \"back\" and \"both\", not {other:?}: its rays meet both"
-                )),
-                ("coneangle", None) => settings.cone = first(&param),
-                ("distribution", Some("cosine")) => settings.spread = Spread::Cosine,
-                ("distribution", Some("uniform")) => settings.spread = Spread::Uniform,
-                ("environmentmap", Some(map)) => {
-                    settings.environment = (!map.is_empty()).then(|| map.to_owned())
-                }
-                ("environmentspace", Some(space)) => settings.space = space.to_owned(),
-                ("falloff", None) => falloff = first(&param),
-                ("falloffmode", None) => mode = first(&param),
-                ("maxerror", None) => settings.maxerror = Some(first(&param)),
-                ("maxpixeldist", None) => settings.maxpixeldist = Some(first(&param)),
-                ("samplebase", None) if first(&param) == 0.0 => {}
-                ("distribution", other) => call.said.push(format!(
-                    "{function}() knows the distributions \"cosine\" and \"uniform\", not {other:?}: the rays are spread as the cosine"
-                )),
-                _ => {
-                    if !settings.reach.heeds(&param) {
-                        call.said.push(unheeded(function, &param));
-                    }
-                }
-            }
-        }
-        if falloff > 0.0 {
-            settings.falloff = if mode == 1.0 {
-                Falloff::Polynomial(falloff)
-            } else {
-                Falloff::Exponential(falloff)
-            };
-        }
-        settings
-    }
-
-    /// What tells this call's answers from others' in the caches.
-    fn key(&self, asked: Asked, strata: &Strata, maxdist: f32, handle: String) -> Key {
-        let falloff = match self.falloff {
-            Falloff::None => (0, 0.0),
-            Falloff::Exponential(f) => (1, f),
-            Falloff::Polynomial(f) => (2, f),
-        };
-        Key {
-            function: asked.name(),
-            settings: format!(
-                "{:?} {} {} {} {:?} {} {:?} {:?} {:?} {} {:?}",
-                self.sides,
-                self.sky_out.is_some() || self.dir_out.is_some(),
-                strata.count(),
-                self.cone,
-                self.spread,
-                maxdist,
-                falloff,
-                self.environment,
-                self.reach.subset(),
-                self.space,
-                self.reach.hit_mode(),
-            ),
-            handle,
-        }
-    }
-
-    /// How much a hit `distance` away hides, of rays reaching `maxdist`.
-    fn hides(&self, distance: f32, maxdist: f32) -> f32 {
-        match self.falloff {
-            Falloff::None => 1.0,
-            Falloff::Exponential(f) => (-f * distance).exp(),
-            Falloff::Polynomial(f) if maxdist.is_finite() => {
-                (1.0 - distance / maxdist).clamp(0.0, 1.0).powf(f)
-            }
-            Falloff::Polynomial(_) => 1.0,
-        }
-    }
-}
-
-/// A point the call answers at: its lane, place and unit normal.
-#[derive(Clone, Copy)]
-struct Point {
-    lane: usize,
-    p: [f32; 3],
-    n: [f32; 3],
-}
-
-/// A point whose hemisphere is worked out here: which point, where its rays' slots
-/// start, and its record once its rays have brought what they met.
-struct Fresh {
-    point: usize,
-    start: usize,
-    /// The least and most validity radius it may have.
-    bounds: (f32, f32),
-    /// What its rays found open.
-    open: Open,
-    record: Record,
-}
-
-/// What a point's rays found of the open sky: the sky seen by the strata's rays that met
-/// nothing and by those drawn from the map's light, each a mean over the strata (as
-/// `sky.rs` weighs them), the share of the strata's rays that met something, and the sum
-/// of the open directions.
-#[derive(Clone, Copy, Default)]
-struct Open {
-    missed: [f32; 3],
-    drawn: [f32; 3],
-    hidden: f32,
-    dir: [f32; 3],
-}
-
-impl Open {
-    /// A record of the strata with what the open sky adds: `indirectdiffuse()`'s answer
-    /// takes the drawn rays' sky (the strata's own is in their light already) and gives
-    /// the share hidden; `occlusion()` gives all the sky seen and the open direction.
-    fn with(&self, record: Record, asked: Asked) -> Record {
-        match asked {
-            Asked::Indirect => Record {
-                value: std::array::from_fn(|c| record.value[c] + self.drawn[c]),
-                extra: [self.hidden, 0.0, 0.0, 0.0, 0.0, 0.0],
-                ..record
-            },
-            Asked::Occlusion => {
-                let sky: [f32; 3] = std::array::from_fn(|c| self.missed[c] + self.drawn[c]);
-                Record {
-                    extra: [
-                        sky[0],
-                        sky[1],
-                        sky[2],
-                        self.dir[0],
-                        self.dir[1],
-                        self.dir[2],
-                    ],
-                    ..record
-                }
-            }
-        }
-    }
-}
 
 /// How many times at most a grid's points not yet reached are given records, after
 /// neighbour clamping shrinks some.
@@ -338,62 +118,6 @@ impl Cast<'_> {
             distance: &self.distance[start..end],
         }
     }
-}
-
-/// The points in the order they may become records: those deepest inside the grid
-/// (farthest in rows and columns from its edges and its blocks') first, so a record at
-/// an edge where the surface meets another (whose rays see past it) comes after the
-/// records beside it, whose radii then keep its own small (`clamp_neighbours`).
-fn inside_out(points: &[Point], grid: &chiaro_vm::Grid) -> Vec<usize> {
-    let (nu, rows) = (grid.nu.max(1), grid.block_rows.max(1));
-    let depth = |lane: usize| {
-        let (u, v) = (lane % nu, (lane / nu) % rows);
-        u.min(nu - 1 - u).min(v).min(rows - 1 - v)
-    };
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by_key(|&i| std::cmp::Reverse(depth(points[i].lane)));
-    order
-}
-
-/// Keeps the radius of each record made this round (`fresh[from..]`) within each
-/// neighbour's radius plus their distance, and the earlier fresh ones within the new
-/// ones'; neighbours are records whose normals are near enough for their points to read
-/// each other. Whether some radius shrank.
-fn clamp_neighbours(fresh: &mut [Fresh], from: usize, cached: &[Record], maxerror: f32) -> bool {
-    let near = |a: &Record, b: &Record| {
-        let turn = (1.0 - a.n.iter().zip(&b.n).map(|(x, y)| x * y).sum::<f32>()).max(0.0);
-        (turn.sqrt() < maxerror).then(|| {
-            let d: f32 = (0..3).map(|k| (a.p[k] - b.p[k]).powi(2)).sum();
-            d.sqrt()
-        })
-    };
-    let mut shrank = false;
-    for i in from..fresh.len() {
-        let mut most = fresh[i].record.radius;
-        for r in cached {
-            if let Some(d) = near(&fresh[i].record, r) {
-                most = most.min(r.radius + d);
-            }
-        }
-        for j in 0..fresh.len() {
-            if j == i {
-                continue;
-            }
-            if let Some(d) = near(&fresh[i].record, &fresh[j].record) {
-                most = most.min(fresh[j].record.radius + d);
-                let theirs = fresh[i].record.radius + d;
-                if j < from && theirs < fresh[j].record.radius {
-                    fresh[j].record.radius = theirs;
-                    shrank = true;
-                }
-            }
-        }
-        if most < fresh[i].record.radius {
-            fresh[i].record.radius = most;
-            shrank = true;
-        }
-    }
-    shrank
 }
 
 impl Tracer<'_> {
@@ -899,20 +623,5 @@ impl Tracer<'_> {
         } else {
             (0.0, unit)
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn falloff_weakens_far_hits_as_prman_says() {
-        let mut s = Settings::new();
-        assert_eq!(s.hides(5.0, 10.0), 1.0);
-        s.falloff = Falloff::Exponential(2.0);
-        assert!((s.hides(0.5, 10.0) - (-1.0f32).exp()).abs() < 1e-6);
-        s.falloff = Falloff::Polynomial(2.0);
-        assert!((s.hides(5.0, 10.0) - 0.25).abs() < 1e-6);
     }
 }

@@ -11,9 +11,11 @@
 
 mod camera;
 mod cone;
+mod diffuse;
 mod gather;
 mod hemisphere;
 mod indirect;
+mod records;
 pub(crate) mod sets;
 mod sky;
 mod trace;
