@@ -137,13 +137,6 @@ impl Blend {
         }
     }
 
-    /// Adds what each of `sorted`'s records whose reach may hold `p` says there.
-    pub fn add_sorted(&mut self, sorted: &Sorted, p: [f32; 3], n: [f32; 3], maxerror: f32) {
-        let from = sorted.xs.partition_point(|x| *x < p[0] - sorted.reach);
-        let to = sorted.xs.partition_point(|x| *x <= p[0] + sorted.reach);
-        self.add_all(&sorted.records[from..to], p, n, maxerror);
-    }
-
     /// The records' mean, where some counted.
     pub fn mean(&self) -> Option<Estimate> {
         (self.weight > 0.0).then(|| Estimate {
@@ -163,31 +156,6 @@ impl Blend {
 /// (a record is worked out from as many rays as a point would be) is averaged away rather
 /// than shown a record's reach at a time.
 const MIN_WEIGHT: f32 = 2.0;
-
-/// Records in the order of their `x`, with the most any of them reaches: a point weighs
-/// only those whose `x` is within that of its own (a grid's candidates are many more than
-/// reach any one of its points).
-pub(crate) struct Sorted {
-    records: Vec<Record>,
-    xs: Vec<f32>,
-    reach: f32,
-}
-
-impl Sorted {
-    pub fn new(mut records: Vec<Record>, maxerror: f32) -> Sorted {
-        records.sort_by(|a, b| a.p[0].total_cmp(&b.p[0]));
-        let xs = records.iter().map(|r| r.p[0]).collect();
-        let reach = records
-            .iter()
-            .map(|r| r.radius * maxerror)
-            .fold(0.0, f32::max);
-        Sorted { records, xs, reach }
-    }
-
-    pub fn records(&self) -> &[Record] {
-        &self.records
-    }
-}
 
 /// A cube of the hash: its level (its side is `2^level`) and place.
 type Cube = (i8, [i32; 3]);

@@ -127,15 +127,10 @@ impl Texturing {
         self.made.join(name)
     }
 
-    /// The file `name` means, found as textures are (`find`).
-    pub(crate) fn found(&self, name: &str, path: &[String]) -> Option<PathBuf> {
-        self.find(name, path)
-    }
-
     /// The file a texture's name means: the name itself where it is a path that exists,
     /// else the first of the output folder, the folders of `path` (the search path) and
     /// the scenes' folders that holds it.
-    fn find(&self, name: &str, path: &[String]) -> Option<PathBuf> {
+    pub(crate) fn find(&self, name: &str, path: &[String]) -> Option<PathBuf> {
         let mut found = self.found.lock().unwrap_or_else(PoisonError::into_inner);
         found
             .entry(name.to_owned())

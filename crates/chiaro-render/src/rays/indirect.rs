@@ -33,7 +33,7 @@ use super::trace::{batches, Met, BATCH};
 use super::Tracer;
 use crate::calls::visited;
 use crate::hammersley;
-use crate::irradiance::{Blend, Estimate, Key, Record, Sorted};
+use crate::irradiance::{Blend, Estimate, Key, Record};
 use crate::scene::FrameServices;
 
 /// Which of the two a call is.
@@ -180,22 +180,23 @@ impl Tracer<'_> {
             let path = &frame.options.texture_path;
             frame.textures.environment_map(call, (name, path), instead)
         });
-        let sampler = environment.as_ref().and_then(|loaded| {
-            let map = loaded.as_ref().as_ref().ok()?;
+        let map = environment
+            .as_deref()
+            .and_then(|loaded| loaded.as_ref().ok());
+        let sampler = map.map(|map| {
             let name = settings.environment.as_deref().unwrap_or_default();
-            Some(self.scene.sampler(name, || Sampler::of(map)))
+            self.scene.sampler(name, || Sampler::of(map))
         });
-        let sky = environment.as_ref().and_then(|loaded| {
-            let map = loaded.as_ref().as_ref().ok()?;
+        let sky = map.map(|map| {
             let from_map = chiaro_vm::RendererServices::space(frame, &settings.space)
                 .unwrap_or(Matrix4::IDENTITY);
-            Some(Sky {
+            Sky {
                 map,
                 sampler: sampler.as_ref().and_then(|s| s.as_ref().as_ref()),
                 to_map: from_map.inverse().unwrap_or(Matrix4::IDENTITY),
                 from_map,
                 width: (std::f32::consts::TAU / strata.count() as f32).sqrt(),
-            })
+            }
         });
         let grid = call.grid;
         let answers = self.answer(
@@ -283,12 +284,11 @@ impl Tracer<'_> {
         let near: Vec<Record> = cache.as_ref().map_or(Vec::new(), |c| {
             c.read().unwrap_or_else(|e| e.into_inner()).within(lo, hi)
         });
-        let near = Sorted::new(near, maxerror);
         let cached: Vec<Blend> = points
             .iter()
             .map(|q| {
                 let mut blend = Blend::default();
-                blend.add_sorted(&near, q.p, q.n, maxerror);
+                blend.add_all(&near, q.p, q.n, maxerror);
                 blend
             })
             .collect();
@@ -351,7 +351,7 @@ impl Tracer<'_> {
             if cache.is_none() || fresh.len() == before {
                 break;
             }
-            if !clamp_neighbours(&mut fresh, before, near.records(), maxerror) {
+            if !clamp_neighbours(&mut fresh, before, &near, maxerror) {
                 break;
             }
             local = fresh.iter().map(|f| f.record).collect();
@@ -433,7 +433,7 @@ impl Tracer<'_> {
                 return Default::default();
             }
             let file = textures.output_file(handle);
-            let found = textures.found(handle, path).unwrap_or(file);
+            let found = textures.find(handle, path).unwrap_or(file);
             crate::irradiance::Cache::read(&found, &from_world, maxerror).unwrap_or_else(|why| {
                 problem = Some(format!(
                     "cannot read the irradiance cache {} ({why}): it starts empty",
