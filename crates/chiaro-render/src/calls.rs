@@ -36,3 +36,13 @@ pub(crate) fn visited(lanes: Lanes<'_>) -> Vec<usize> {
         Lanes::Some(on) => (0..on.len()).filter(|i| on[*i]).collect(),
     }
 }
+
+/// Blackens the first three components of a call's result at `lanes` (a colour, a
+/// float), the answer where nothing is found; the planes of the result and how many.
+pub(crate) fn blacken(out: &mut [f32], (plane, comps): (usize, usize), lanes: &[usize]) {
+    for values in out.chunks_exact_mut(plane).take(comps.min(3)) {
+        for &lane in lanes {
+            values[lane] = 0.0;
+        }
+    }
+}

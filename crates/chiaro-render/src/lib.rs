@@ -30,6 +30,7 @@ pub mod micropolygons;
 mod nupatch;
 mod objects;
 pub mod options;
+pub mod photons;
 pub mod plan;
 mod points;
 mod procedure;

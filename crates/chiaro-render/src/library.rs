@@ -21,6 +21,11 @@ const STANDARD: &[(&str, &str)] = &[
     ("arealight", include_str!("../../../shaders/arealight.sl")),
     ("background", include_str!("../../../shaders/background.sl")),
     ("bumpy", include_str!("../../../shaders/bumpy.sl")),
+    ("caustic", include_str!("../../../shaders/caustic.sl")),
+    (
+        "causticlight",
+        include_str!("../../../shaders/causticlight.sl"),
+    ),
     (
         "clamptoalpha",
         include_str!("../../../shaders/clamptoalpha.sl"),

@@ -63,6 +63,9 @@ pub struct FrameOptions {
     /// `Hider "raytrace"`: what each pixel sample sees is found by a camera ray
     /// (`rays::camera`), not by the REYES hider.
     pub raytraced: bool,
+    /// `Hider "photon" "emit" n`: the frame sends `n` photons into its surfaces' photon
+    /// map files and renders no picture.
+    pub photons: Option<u32>,
     /// `Option "statistics" "endofframe"`: print what each frame did.
     pub statistics: bool,
     pub exposure: Exposure,
@@ -97,6 +100,7 @@ impl Default for FrameOptions {
             eye_splits: crate::plan::EYE_SPLITS,
             max_ray_depth: crate::visibility::MAX_DEPTH,
             raytraced: false,
+            photons: None,
             statistics: false,
             exposure: Exposure {
                 gain: 1.0,

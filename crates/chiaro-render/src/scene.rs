@@ -122,6 +122,14 @@ impl RendererServices for FrameServices<'_> {
                 tracer.hemisphere(call, self, crate::rays::Asked::Indirect);
                 true
             }
+            ("caustic", Some(tracer)) => {
+                tracer.caustic(call, self);
+                true
+            }
+            ("photonmap", Some(tracer)) => {
+                tracer.photonmap(call, self);
+                true
+            }
             ("texture", _) => self.textures.texture(call, &self.options.texture_path),
             ("bump", _) => crate::textures::bump(call),
             ("environment", _) if !raytraced => {

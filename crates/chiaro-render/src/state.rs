@@ -39,6 +39,9 @@ pub struct Light {
     /// For an `AreaLightSource`: its shape is what is drawn after it in its attribute
     /// block.
     pub area: Option<AreaLight>,
+    /// AIR's `Attribute "light" "nphotons"` where it was declared: the photons it sends
+    /// for the frame's own caustic map.
+    pub photons: u32,
 }
 
 /// What makes a light an area light.
@@ -292,11 +295,16 @@ impl State {
             Some(Answer::Floats(f)) => f.first().is_some_and(|f| *f != 0.0),
             None => false,
         };
+        let photons = match self.attributes.user.get("light:nphotons") {
+            Some(Answer::Floats(f)) => f.first().map_or(0, |n| n.clamp(0.0, 1e9) as u32),
+            _ => 0,
+        };
         let index = self.lights.len();
         self.lights.push(Light {
             instance,
             handle,
             shadows,
+            photons,
             area: samples.map(|samples| AreaLight { id: index, samples }),
         });
         self.attributes.lights_on.push(index);

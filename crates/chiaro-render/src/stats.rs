@@ -28,6 +28,8 @@ pub struct FrameStats {
     /// and the caches they are in.
     pub irradiance_records: usize,
     pub irradiance_caches: usize,
+    /// Photons sent by the frame's lights, those stored, and the time they took.
+    pub photons: Option<(u64, usize, Duration)>,
     /// What the tile cache read of made textures, and let go to stay within its bound.
     pub tiles: chiaro_texture::TileStats,
 }
@@ -92,6 +94,12 @@ impl FrameStats {
             out.push(format!(
                 "  irradiance      {} records in {caches}",
                 self.irradiance_records
+            ));
+        }
+        if let Some((sent, stored, took)) = self.photons {
+            out.push(format!(
+                "  photons         {sent} sent, {stored} stored, {:.3} s",
+                secs(took)
             ));
         }
         let t = &self.tiles;

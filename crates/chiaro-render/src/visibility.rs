@@ -38,6 +38,10 @@ pub struct RayAttributes {
     /// (3Delight's rule, which the tutorial's `envlight` scene relies on: `"transmission"
     /// "opaque"` alone makes the tower occlude).
     pub diffuse: Option<bool>,
+    /// Met by photons (PRMan's `"photon"`). Where unsaid, as diffuse rays are where that is
+    /// said (AIR's `"indirect"` means both), else met: every surface takes part in a
+    /// photon pass unless it says not to, as in PRMan.
+    pub photon: Option<bool>,
     /// `Attribute "shade" "diffusehitmode"`: what a diffuse ray's hit on this surface
     /// gives. Its shaders by default, as 3Delight and AIR shade them (PRMan 13 gives the
     /// primitive's `Cs`), so `indirectdiffuse()` brings the light the surface reflects.
@@ -80,6 +84,7 @@ impl Default for RayAttributes {
             displacements: true,
             specular_hits: HitMode::Shader,
             diffuse: None,
+            photon: None,
             diffuse_hits: HitMode::Shader,
             max_diffuse_depth: 1,
         }
@@ -151,7 +156,13 @@ impl RayAttributes {
                 }
                 None => Heeded::Unknown,
             },
-            ("visibility", "photon") => Heeded::NotYet,
+            ("visibility", "photon") => match flag(value) {
+                Some(on) => {
+                    self.photon = Some(on);
+                    Heeded::Used
+                }
+                None => Heeded::Unknown,
+            },
             ("visibility", _) => Heeded::Unknown,
             // BMRT: 1 camera, 2 reflection rays, 4 shadow rays.
             ("render", "visibility") => match number(value) {
@@ -306,7 +317,8 @@ mod tests {
     fn names_not_traced_yet_and_unknown_names_are_told_apart() {
         let mut a = RayAttributes::default();
         let opaque = Answer::Strings(vec!["opaque".into()]);
-        assert_eq!(a.set("visibility", "photon", &opaque), Heeded::NotYet);
+        assert_eq!(a.set("trace", "samplemotion", &opaque), Heeded::NotYet);
+        assert_eq!(a.set("visibility", "photon", &opaque), Heeded::Unknown);
         assert_eq!(a.set("visibility", "indirect", &opaque), Heeded::Unknown);
         assert_eq!(a.set("visibility", "mirrors", &opaque), Heeded::Unknown);
         assert_eq!(

@@ -227,6 +227,14 @@ impl Renderer {
             && prims.iter().any(|p| p.attributes.rays.trace);
         let diffuse = crate::rays::called(&prims, "occlusion")
             || crate::rays::called(&prims, "indirectdiffuse");
+        let photons = match options.photons {
+            Some(n) => Some(crate::photons::send::Asked::Files(n)),
+            None => (crate::rays::called(&prims, "caustic")
+                && state.lights.iter().any(|l| l.photons > 0))
+            .then_some(crate::photons::send::Asked::Own),
+        };
+        let maps =
+            crate::rays::called(&prims, "caustic") || crate::rays::called(&prims, "photonmap");
         let shadows = crate::rays::called(&prims, "transmission")
             || crate::rays::called(&prims, "visibility")
             || traced_shadows(&prims);
@@ -253,12 +261,13 @@ impl Renderer {
         // The tree for rays is built while the camera's pieces are planned: the two share
         // nothing, and each alone keeps both cores busy only part of the time.
         let build = || {
-            (options.raytraced || traces || mirrors || shadows || diffuse).then(|| {
+            let wanted = options.raytraced || traces || mirrors || shadows || diffuse;
+            (wanted || maps || photons.is_some()).then(|| {
                 RayScene::build(
                     &prims,
                     &pieces,
                     &hider,
-                    (options.grid_size, options.raytraced),
+                    (options.grid_size, options.raytraced, photons.is_some()),
                     &services,
                     &solids,
                 )
@@ -324,6 +333,54 @@ impl Renderer {
             scene
         });
         drop(pieces);
+        let mut rays = rays;
+        if let (Some(asked), Some(scene)) = (photons, rays.as_mut()) {
+            let begun = Instant::now();
+            let sent = crate::photons::send::send(
+                asked,
+                (scene, &prims, &hider),
+                options.max_ray_depth,
+                &services,
+            );
+            self.report.merge(sent.report);
+            for (code, message) in sent.said {
+                ctx.warning(code, message);
+            }
+            let landed = sent.landed;
+            let stored = landed
+                .caustic
+                .values()
+                .chain(landed.global.values())
+                .map(Vec::len)
+                .sum();
+            stats.photons = Some((sent.sent, stored, begun.elapsed()));
+            match asked {
+                crate::photons::send::Asked::Own => {
+                    let caustic = landed.caustic.into_values().flatten().collect();
+                    let map = crate::photons::map::PhotonMap::new(caustic);
+                    scene.photons.own = Some(Arc::new(map));
+                }
+                crate::photons::send::Asked::Files(_) => {
+                    let to_world = camera
+                        .camera_from_world
+                        .inverse()
+                        .unwrap_or(chiaro_math::Matrix4::IDENTITY);
+                    let crop = options.camera.crop_pixels();
+                    let picture = crate::photons::send::picture(&landed, &camera, crop);
+                    let (written, problems) =
+                        crate::photons::send::write(landed, &to_world, &services());
+                    for problem in problems {
+                        ctx.error("REN0109", problem);
+                    }
+                    for (path, count) in written {
+                        eprintln!("{path}: {count} photons");
+                        self.written.push(path.into());
+                    }
+                    stats.planning = start.elapsed();
+                    return Some(picture);
+                }
+            }
+        }
         stats.planning = start.elapsed();
         stats.jobs = jobs.len();
 

@@ -113,6 +113,13 @@ const PREDECLARED: &[(&str, &str)] = &[
     ("displacements", "uniform integer"),
     ("maxspeculardepth", "uniform integer"),
     ("nsamples", "uniform integer"),
+    ("indirect", "uniform integer"),
+    ("nphotons", "uniform integer"),
+    ("ngather", "uniform integer"),
+    ("specularcolor", "uniform color"),
+    ("refractioncolor", "uniform color"),
+    ("ior", "uniform float"),
+    ("max_raylevel", "uniform integer"),
 ];
 
 /// Token name → declaration, scoped like the RI spec's `Declare`: declarations persist until

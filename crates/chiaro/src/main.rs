@@ -5,6 +5,7 @@
 mod catrib;
 mod check;
 mod input;
+mod ptviewer;
 mod render;
 mod shade;
 mod shader;
@@ -42,6 +43,8 @@ enum Command {
     Render(render::Args),
     /// Run a shader on a synthetic grid and print its variables, like OSL's testshade.
     Shade(shade::Args),
+    /// Show what a photon map holds, and write it as a PLY point cloud.
+    Ptviewer(ptviewer::Args),
     /// Show a compiled shader's parameters and defaults.
     Sloinfo(sloinfo::Args),
     /// Make a picture a texture, environment map or shadow map, with PRMan's txmake flags.
@@ -78,6 +81,7 @@ fn main() -> ExitCode {
         Command::Shader(args) => shader::run(args),
         Command::Render(args) => render::run(args),
         Command::Shade(args) => shade::run(args),
+        Command::Ptviewer(args) => ptviewer::run(args),
         Command::Sloinfo(args) => sloinfo::run(args),
         Command::Txmake(args) => txmake::run(args),
     }

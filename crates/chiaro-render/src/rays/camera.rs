@@ -214,12 +214,28 @@ impl Tracer<'_> {
 }
 
 impl Renderer {
-    /// `Hider name ...`: `"hidden"` (REYES, the default) or `"raytrace"`; the parameters
-    /// of the second that change nothing yet are said once each, and another hider is
-    /// reported and rendered as `"hidden"`.
+    /// `Hider name ...`: `"hidden"` (REYES, the default), `"raytrace"` or `"photon"`
+    /// (PRMan's photon pass, `"emit"` photons); the parameters of the second that change
+    /// nothing yet are said once each, and another hider is reported and rendered as
+    /// `"hidden"`.
     pub(crate) fn hider(&mut self, ctx: &mut Ctx<'_>, name: &str, params: &ParamList) {
+        self.options.photons = None;
         match name {
             "hidden" | "" => self.options.raytraced = false,
+            "photon" => {
+                self.options.raytraced = false;
+                let emit = params
+                    .floats("emit")
+                    .and_then(|f| f.first().copied())
+                    .unwrap_or(0.0);
+                if emit < 1.0 {
+                    ctx.warning(
+                        "REN0108",
+                        "`Hider \"photon\"` without `\"emit\"` photons sends none: its maps are written empty",
+                    );
+                }
+                self.options.photons = Some(emit.clamp(0.0, 1e9) as u32);
+            }
             "raytrace" => {
                 self.options.raytraced = true;
                 for p in params.iter() {

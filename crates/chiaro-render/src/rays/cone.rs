@@ -34,7 +34,7 @@ pub(super) fn in_cone(
 }
 
 /// `w` of unit length with two unit vectors across it; `None` for no direction.
-pub(super) fn frame_around(d: [f32; 3]) -> Option<[[f32; 3]; 3]> {
+pub(crate) fn frame_around(d: [f32; 3]) -> Option<[[f32; 3]; 3]> {
     let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
     if !(length > 0.0 && length.is_finite()) {
         return None;

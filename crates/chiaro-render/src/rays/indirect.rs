@@ -138,12 +138,7 @@ impl Tracer<'_> {
         let n = call.grid.len();
         let lanes = visited(call.lanes);
         if let Some((layout, out)) = call.result.as_mut() {
-            let plane = layout.plane(n);
-            for values in out.chunks_exact_mut(plane).take(layout.comps.min(3)) {
-                for &lane in &lanes {
-                    values[lane] = 0.0;
-                }
-            }
+            crate::calls::blacken(out, (layout.plane(n), layout.comps), &lanes);
         }
         let settings = Settings::of(call, asked);
         let arg = |i: usize| call.args.get(i).map(|(_, s)| *s);
@@ -616,7 +611,7 @@ impl Tracer<'_> {
 
     /// The size of a pixel in camera space at depth `z`, as `z × a + b`: `a` a
     /// perspective camera's size at depth 1, `b` an orthographic one's.
-    fn pixel_size(&self) -> (f32, f32) {
+    pub(super) fn pixel_size(&self) -> (f32, f32) {
         let unit = 1.0 / super::pixels_per_unit(self.hider.camera);
         if self.hider.camera.perspective() {
             (unit, 0.0)

@@ -15,14 +15,16 @@ mod diffuse;
 mod gather;
 mod hemisphere;
 mod indirect;
+pub(crate) mod photons;
 mod records;
 pub(crate) mod sets;
-mod sky;
+pub(crate) mod sky;
 mod trace;
 mod uniform;
 mod volumes;
 
 pub(crate) use camera::Eye;
+pub(crate) use cone::frame_around;
 pub(crate) use indirect::Asked;
 pub(crate) use sets::TraceSets;
 pub(crate) use trace::Tracer;
@@ -212,6 +214,8 @@ pub(crate) struct RayScene {
     pub sets: TraceSets,
     /// The frame's irradiance caches.
     pub caches: crate::irradiance::Caches,
+    /// The photon maps the frame reads.
+    pub photons: crate::photons::Maps,
     /// Where the light of each environment map the frame's diffuse rays read is, by name.
     skies: std::sync::Mutex<std::collections::HashMap<String, Arc<Option<sky::Sampler>>>>,
 }
@@ -235,6 +239,9 @@ pub(crate) const CAMERA: u32 = 4;
 
 /// The ray mask of diffuse rays (`occlusion`, `indirectdiffuse`).
 pub(crate) const DIFFUSE: u32 = 8;
+
+/// The ray mask of photons (`photons`), set only in a frame that sends them.
+pub(crate) const PHOTON: u32 = 16;
 
 /// Whether a shader calls the built-in `function`.
 pub(crate) fn calls(instance: &chiaro_vm::Instance, function: &str) -> bool {
@@ -292,9 +299,10 @@ fn alone(prim: &Primitive<'_>) -> bool {
 }
 
 /// The rays that meet a primitive; the camera's too when it casts them (`Hider
-/// "raytrace"`).
-fn mask(prim: &Primitive<'_>, camera_rays: bool) -> u32 {
+/// "raytrace"`), and photons in a frame that sends them.
+fn mask(prim: &Primitive<'_>, (camera_rays, photons): (bool, bool)) -> u32 {
     let rays = prim.attributes.rays;
+    let photon = photons && rays.photon.unwrap_or(rays.diffuse.unwrap_or(true));
     (if rays.trace { TRACE } else { 0 })
         | (if rays.transmission { SHADOW } else { 0 })
         | (if rays.diffuse.unwrap_or(rays.transmission) {
@@ -307,11 +315,12 @@ fn mask(prim: &Primitive<'_>, camera_rays: bool) -> u32 {
         } else {
             0
         })
+        | (if photon { PHOTON } else { 0 })
 }
 
 /// Raster pixels per unit of camera space at depth 1 (perspective) or anywhere
 /// (orthographic).
-pub(super) fn pixels_per_unit(camera: &Camera) -> f32 {
+pub(crate) fn pixels_per_unit(camera: &Camera) -> f32 {
     let a = camera.to_raster(Point3::new(0.0, 0.0, 1.0));
     let b = camera.to_raster(Point3::new(1.0, 0.0, 1.0));
     (b.x - a.x).abs().max(f32::MIN_POSITIVE)
@@ -522,7 +531,7 @@ impl RayScene {
         prims: &[Primitive<'_>],
         pieces: &[Arc<Vec<Piece>>],
         hider: &Hider<'_>,
-        (grid_size, camera_rays): (usize, bool),
+        (grid_size, camera_rays, photons): (usize, bool, bool),
         services: &(dyn Fn() -> crate::scene::FrameServices<'a> + Sync),
         solids: &Arc<Solids>,
     ) -> (RayScene, Report, String) {
@@ -530,7 +539,7 @@ impl RayScene {
         let work: Vec<(usize, &Piece)> = pieces
             .iter()
             .enumerate()
-            .filter(|(i, _)| mask(&prims[*i], camera_rays) != 0)
+            .filter(|(i, _)| mask(&prims[*i], (camera_rays, photons)) != 0)
             .flat_map(|(i, list)| list.iter().map(move |p| (i, p)))
             .collect();
         let diced: Vec<Diced> = work
@@ -596,7 +605,7 @@ impl RayScene {
         // ray crossed (four a ray on `rays_hd`, a fifth of its time).
         let sets = TraceSets::of(prims);
         let full = |p: usize| {
-            let kinds = mask(&prims[p], camera_rays);
+            let kinds = mask(&prims[p], (camera_rays, photons));
             kinds | sets.bits(&prims[p], kinds)
         };
         let mut masks: Vec<u32> = objects.iter().map(|(p, _)| full(*p)).collect();
@@ -650,6 +659,7 @@ impl RayScene {
                     .collect(),
                 sets,
                 caches: Default::default(),
+                photons: Default::default(),
                 skies: Default::default(),
             },
             report,
@@ -680,7 +690,12 @@ impl RayScene {
         self.objects
             .iter()
             .flatten()
-            .all(|o| mask(&prims[o.prim], false) & rays == 0)
+            .all(|o| mask(&prims[o.prim], (false, true)) & rays == 0)
+    }
+
+    /// The box around everything rays meet, in camera space.
+    pub(crate) fn bounds(&self) -> chiaro_bvh::Bounds {
+        self.accel.bounds()
     }
 }
 

@@ -1,15 +1,15 @@
 //! PRMan's trace sets: a primitive's groups (`Attribute "grouping" "membership"`) and the
 //! rays cast into a subset of them (`trace(..., "subset", "a,b")`), which meet only the
 //! members. Each group takes three bits of the tree's ray masks above the kinds of rays
-//! (`TRACE`, `SHADOW`, `CAMERA`, `DIFFUSE`): one its members have where reflection rays
+//! (`TRACE`, `SHADOW`, `CAMERA`, `DIFFUSE`, `PHOTON`): one its members have where reflection rays
 //! meet them, one where shadow rays do, one where diffuse rays do. A ray of a subset carries the bits of its groups for its kind,
 //! so it meets a member the rays of its kind meet, and nothing else.
 
-use super::{CAMERA, DIFFUSE, SHADOW, TRACE};
+use super::{CAMERA, DIFFUSE, PHOTON, SHADOW, TRACE};
 use crate::reyes::Primitive;
 
 /// The lowest bit of the groups' masks: the one above the kinds of rays.
-const FIRST: u32 = (TRACE | SHADOW | CAMERA | DIFFUSE).ilog2() + 1;
+const FIRST: u32 = (TRACE | SHADOW | CAMERA | DIFFUSE | PHOTON).ilog2() + 1;
 
 /// The most groups the masks have bits for.
 pub(crate) const MOST: usize = ((32 - FIRST) / 3) as usize;

@@ -29,12 +29,12 @@ pub(crate) struct Sampler {
 }
 
 /// A direction's luminance.
-fn luminance(c: [f32; 3]) -> f32 {
+pub(crate) fn luminance(c: [f32; 3]) -> f32 {
     (0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]).max(0.0)
 }
 
 /// The direction of place `(s, t)` of a lat-long map.
-fn direction(s: f32, t: f32) -> [f32; 3] {
+pub(crate) fn direction(s: f32, t: f32) -> [f32; 3] {
     let (lon, lat) = (TAU * s, PI * (0.5 - t));
     [lon.cos() * lat.cos(), lon.sin() * lat.cos(), lat.sin()]
 }
@@ -69,18 +69,34 @@ impl Sampler {
             .find(|l| (w >> l) <= ACROSS && (h >> l) <= DOWN)
             .unwrap_or(mip.levels().saturating_sub(1));
         let (across, down) = ((w >> level).max(1), (h >> level).max(1));
+        Sampler::of_cells(across, down, |i, j| {
+            let mut c = [0.0f32; 3];
+            let (s, t) = (
+                (i as f32 + 0.5) / across as f32,
+                (j as f32 + 0.5) / down as f32,
+            );
+            mip.bilinear(level, [s, t], 1.0, 0, &mut c);
+            luminance(c)
+        })
+    }
+
+    /// The sampler of `across` by `down` cells of a lat-long layout, cell `(i, j)` (rows
+    /// from the top) of the light `light(i, j)` gives per solid angle; `None` where none
+    /// has any.
+    pub fn of_cells(
+        across: usize,
+        down: usize,
+        mut light: impl FnMut(usize, usize) -> f32,
+    ) -> Option<Sampler> {
         let mut cells = Vec::with_capacity(across * down + 1);
         let mut rows = Vec::with_capacity(down + 1);
         let mut sum = 0.0f32;
         for j in 0..down {
             rows.push(sum);
-            let t = (j as f32 + 0.5) / down as f32;
             let band = band(j, down);
             for i in 0..across {
                 cells.push(sum);
-                let mut c = [0.0f32; 3];
-                mip.bilinear(level, [(i as f32 + 0.5) / across as f32, t], 1.0, 0, &mut c);
-                sum += luminance(c) * band;
+                sum += light(i, j).max(0.0) * band;
             }
         }
         cells.push(sum);
@@ -92,6 +108,11 @@ impl Sampler {
             rows,
             total: sum,
         })
+    }
+
+    /// The light summed over the sphere, each cell's by its solid angle.
+    pub fn integral(&self) -> f32 {
+        self.total * TAU / self.across as f32
     }
 
     /// The density per solid angle of drawing `d` (in the map's space).

@@ -31,7 +31,7 @@ use chiaro_vm::{Grid, Layout, RendererCall, Report, Src};
 use super::cone::{frame_around, in_cone, Spread};
 use super::{RayObject, RayScene};
 use crate::aov::Channel;
-use crate::calls::{optional, visited, Param};
+use crate::calls::{blacken, optional, visited, Param};
 use crate::hammersley;
 use crate::reyes::{Hider, Primitive, Surfaced};
 use crate::scene::FrameServices;
@@ -508,11 +508,7 @@ impl<'a> Tracer<'a> {
             return;
         };
         let (plane, comps) = (layout.plane(n), layout.comps.min(3));
-        for values in out.chunks_exact_mut(plane).take(comps) {
-            for &lane in &lanes {
-                values[lane] = 0.0;
-            }
-        }
+        blacken(out, (plane, comps), &lanes);
         let rays = self.prims[self.from].attributes.rays;
         if !self.may_cast() {
             return;
