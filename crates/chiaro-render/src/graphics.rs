@@ -372,7 +372,7 @@ impl Renderer {
         let a = &mut self.state.attributes;
         for (name, value) in shader_params(call.params) {
             let said = match a.rays.set(category, &name, &value) {
-                Heeded::NotYet => Some("is read but not used yet: it asks for what Chiaro's rays do not do so far (photons, motion, hit modes of cached or primitive hits)"),
+                Heeded::NotYet => Some("is read but not used yet: it asks for what Chiaro's rays do not do so far (motion, hit modes of cached or primitive hits)"),
                 Heeded::AsOs => Some("asks shadows to take the opacity the surface's shader gives, which Chiaro does not run for shadows yet: they take its `Opacity`, as \"Os\" asks"),
                 Heeded::Unknown => Some("is not an attribute of rays in PRMan's, AIR's, Pixie's or BMRT's words (or its value is not one it takes)"),
                 Heeded::Used | Heeded::Elsewhere => None,

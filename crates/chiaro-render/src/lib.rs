@@ -8,6 +8,9 @@
 //! `tiff` and `png` are the image-rs project's encoders: pure Rust, well kept, and the
 //! standard crates for these formats.
 
+#[macro_use]
+mod forward;
+
 pub mod aov;
 mod area;
 mod blobby;

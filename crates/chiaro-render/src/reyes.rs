@@ -101,29 +101,7 @@ impl RendererServices for Lit<'_> {
         samples
     }
 
-    fn option(&mut self, name: &str) -> Option<chiaro_vm::Answer> {
-        self.frame.option(name)
-    }
-
-    fn attribute(&mut self, name: &str) -> Option<chiaro_vm::Answer> {
-        self.frame.attribute(name)
-    }
-
-    fn rayinfo(&mut self, name: &str) -> Option<chiaro_vm::Answer> {
-        self.frame.rayinfo(name)
-    }
-
-    fn textureinfo(&mut self, texture: &str, name: &str) -> Option<chiaro_vm::Answer> {
-        self.frame.textureinfo(texture, name)
-    }
-
-    fn space(&mut self, name: &str) -> Option<Matrix4> {
-        self.frame.space(name)
-    }
-
-    fn print(&mut self, text: &str) {
-        self.frame.print(text)
-    }
+    forward_services!(frame);
 
     fn renderer_call(&mut self, call: &mut chiaro_vm::RendererCall<'_>) -> bool {
         self.frame.renderer_call(call)

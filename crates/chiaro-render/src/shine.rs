@@ -6,10 +6,9 @@
 //! as far as any scene reaches), and whatever casts shadows on the way hides the light.
 
 use chiaro_bytecode::Base;
-use chiaro_math::{buffers, Matrix4};
+use chiaro_math::buffers;
 use chiaro_vm::{
-    Answer, Emission, Lanes, Layout, LightQuery, LightSample, Peer, RendererCall, RendererServices,
-    Report, Src,
+    Emission, Lanes, Layout, LightQuery, LightSample, RendererCall, RendererServices, Report, Src,
 };
 
 use crate::area::AreaShape;
@@ -153,37 +152,7 @@ impl Shining<'_> {
 }
 
 impl RendererServices for Shining<'_> {
-    fn option(&mut self, name: &str) -> Option<Answer> {
-        self.frame.option(name)
-    }
-
-    fn attribute(&mut self, name: &str) -> Option<Answer> {
-        self.frame.attribute(name)
-    }
-
-    fn rendererinfo(&mut self, name: &str) -> Option<Answer> {
-        self.frame.rendererinfo(name)
-    }
-
-    fn message(&mut self, peer: Peer, name: &str) -> Option<Answer> {
-        self.frame.message(peer, name)
-    }
-
-    fn rayinfo(&mut self, name: &str) -> Option<chiaro_vm::Answer> {
-        self.frame.rayinfo(name)
-    }
-
-    fn textureinfo(&mut self, texture: &str, name: &str) -> Option<chiaro_vm::Answer> {
-        self.frame.textureinfo(texture, name)
-    }
-
-    fn space(&mut self, name: &str) -> Option<Matrix4> {
-        self.frame.space(name)
-    }
-
-    fn print(&mut self, text: &str) {
-        self.frame.print(text)
-    }
+    forward_services!(frame);
 
     fn renderer_call(&mut self, call: &mut RendererCall<'_>) -> bool {
         let raytraced = call

@@ -299,22 +299,24 @@ impl Renderer {
                 .at(q.span, ""),
             );
         }
+        // A photon pass casts none of its shaders' rays: nothing to say of what they meet.
+        let shading = options.photons.is_none();
         let rays = built.map(|(scene, report, printed)| {
             self.report.merge(report);
             flush(&printed);
-            if traces && scene.meets_nothing(&prims, crate::rays::TRACE) {
+            if shading && traces && scene.meets_nothing(&prims, crate::rays::TRACE) {
                 ctx.warning(
                     "REN0062",
                     "a shader calls trace() or gather(), but no primitive is visible to rays, so every ray meets nothing: `Attribute \"visibility\" \"trace\" 1` (AIR: \"reflection\") makes a primitive visible to them",
                 );
             }
-            if shadows && scene.meets_nothing(&prims, crate::rays::SHADOW) {
+            if shading && shadows && scene.meets_nothing(&prims, crate::rays::SHADOW) {
                 ctx.warning(
                     "REN0063",
                     "shadows are traced (by transmission(), shadow(\"raytrace\") or `Attribute \"light\" \"shadows\" \"on\"`), but no primitive casts them, so nothing is in shadow: `Attribute \"visibility\" \"transmission\" \"opaque\"` (AIR: \"shadow\" 1) makes a primitive cast them",
                 );
             }
-            if diffuse && scene.meets_nothing(&prims, crate::rays::DIFFUSE) {
+            if shading && diffuse && scene.meets_nothing(&prims, crate::rays::DIFFUSE) {
                 ctx.warning(
                     "REN0104",
                     "a shader calls occlusion() or indirectdiffuse(), but no primitive is visible to diffuse rays, so nothing occludes: `Attribute \"visibility\" \"diffuse\" 1` (AIR: \"indirect\" 1; or, where neither is said, \"transmission\" \"opaque\") makes a primitive visible to them",

@@ -72,7 +72,7 @@ fn cone_power() -> f32 {
 #[test]
 fn photons_after_a_mirror_carry_the_lights_power_times_its_reflectance() {
     let out = render("power", "power");
-    for (map, reflectance) in [("chrome.cpm", 0.5), ("air.cpm", 0.3)] {
+    for (map, reflectance) in [("chrome.cpm", 0.5), ("air.cpm", 0.3), ("shader.cpm", 0.5)] {
         let (count, power) = viewed(&out.join(map));
         let want = cone_power() * reflectance;
         assert!(count > 20_000, "{map}: {count} photons");
@@ -157,4 +157,45 @@ fn the_mirror_box_throws_its_caustic_in_both_syntaxes_alike() {
     );
     let (count, _) = viewed(&out.join("box.cpm"));
     assert!(count > 10_000, "{count} caustic photons");
+}
+
+/// Renders `examples/caustics/cylinder.rib`, as written or without its caustic light,
+/// into `folder`; the picture.
+fn cylinder(folder: &str, caustics: bool) -> Picture {
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/caustics");
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(folder);
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
+    let mut scene = std::fs::read_to_string(example.join("cylinder.rib")).unwrap();
+    if !caustics {
+        scene = scene.replace("LightSource \"caustic\" 1\n", "");
+    }
+    let rib = out.join("cylinder.rib");
+    std::fs::write(&rib, scene).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
+        .arg("render")
+        .arg("--shaders")
+        .arg(format!("{}:&", example.display()))
+        .arg("-o")
+        .arg(&out)
+        .arg(&rib)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success() && stderr.is_empty(), "{stderr}");
+    read_float_tiff(&out.join("cylinder.tif"))
+}
+
+#[test]
+fn the_rippled_ring_of_the_example_throws_its_caustic_on_the_floor() {
+    let (lit, direct) = (
+        cylinder("example_cylinder", true),
+        cylinder("example_cylinder_direct", false),
+    );
+    // Inside the ring, mostly in its wall's shadow, the far wall's light focused back
+    // (looked at: lines where the ripples fold it); in the ring's shadow outside, none.
+    let inside = mean(180..300, 140..210, |x, y| more(&lit, &direct, x, y));
+    let outside = mean(380..460, 280..340, |x, y| more(&lit, &direct, x, y));
+    assert!(inside > 0.1, "{inside} of caustic inside the ring");
+    assert!(outside.abs() < 0.005, "{outside} of caustic in its shadow");
 }

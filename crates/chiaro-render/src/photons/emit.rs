@@ -198,7 +198,7 @@ impl<'l> Emitter<'l> {
     ) -> Result<Emitter<'l>, String> {
         let emission = light.instance.shader.emission();
         if light.area.is_some() {
-            return Err("is an area light, which sends no photons yet".into());
+            return Err("is an area light: area lights send no photons yet".into());
         }
         let points = lattice(reach);
         let normals: Vec<[f32; 3]> = points.iter().map(|_| [0.0, 1.0, 0.0]).collect();
@@ -207,7 +207,7 @@ impl<'l> Emitter<'l> {
         let l_at = |i: usize| [l[i], l[n + i], l[2 * n + i]];
         let shining: Vec<usize> = (0..n).filter(|&i| length(l_at(i)) > 0.0).collect();
         match emission {
-            Emission::Ambient => Err("is an ambient light, which sends no photons".into()),
+            Emission::Ambient => Err("is an ambient light, shining from nowhere".into()),
             Emission::Distant => {
                 let Some(&i) = shining.first() else {
                     return Err("shines nowhere over the scene".into());

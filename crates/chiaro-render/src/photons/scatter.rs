@@ -1,6 +1,6 @@
 //! What a surface does to a photon that reaches it, as its attributes say: PRMan's
 //! `Attribute "photon" "shadingmodel"` (`"matte"`, `"translucent"`, `"chrome"`, `"glass"`,
-//! `"water"`, `"dielectric"`, `"transparent"`), or AIR's `Attribute "caustic"`
+//! `"water"`, `"dielectric"`, `"transparent"`, `"shader"`), or AIR's `Attribute "caustic"`
 //! `"specularcolor"`, `"refractioncolor"` and `"refractionindex"`; a surface that says
 //! neither is matte. Each photon goes one way (Russian roulette, as Jensen has it): a
 //! mirror's photon is reflected with the probability of the mirror's mean reflectance and
@@ -25,6 +25,9 @@ pub(crate) enum Model {
     Dielectric(f32),
     /// Passed through untouched.
     Transparent,
+    /// The surface's own shader says (`rays::captured`); where it casts no ray, this is
+    /// what becomes of the photon: it is matte.
+    Shader,
     /// AIR's: reflected with the probability of the specular colour's mean, refracted
     /// with the refraction colour's at `ior`, else stored.
     Shares {
@@ -69,6 +72,7 @@ impl Model {
                         .unwrap_or(1.5),
                 )),
                 "transparent" => Ok(Model::Transparent),
+                "shader" => Ok(Model::Shader),
                 other => Err(Unknown(other.to_owned())),
             };
         }
@@ -158,7 +162,7 @@ impl Model {
     /// reaching it may go on to make a caustic.
     pub fn turns(self) -> bool {
         match self {
-            Model::Chrome | Model::Dielectric(_) => true,
+            Model::Chrome | Model::Dielectric(_) | Model::Shader => true,
             Model::Shares {
                 specular,
                 refraction,
@@ -186,9 +190,13 @@ impl Model {
                 stored: None,
                 onward: Some((d, power, false)),
             },
-            Model::Matte | Model::Translucent => {
+            Model::Matte | Model::Translucent | Model::Shader => {
                 let p = mean(cs).clamp(0.0, 1.0);
-                let side = if self == Model::Matte { facing } else { away };
+                let side = if self == Model::Translucent {
+                    away
+                } else {
+                    facing
+                };
                 Fate {
                     stored: Some(power),
                     onward: (pick < p).then(|| (diffuse(side, spread), go(p, cs), false)),

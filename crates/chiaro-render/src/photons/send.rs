@@ -84,7 +84,7 @@ pub(crate) fn send<'f>(
             Err(Unknown(name)) => {
                 said.push((
                     "REN0107",
-                    format!("`Attribute \"photon\" \"shadingmodel\" \"{name}\"` is not a shading model (matte, translucent, chrome, glass, water, dielectric, transparent): the surface is matte to photons"),
+                    format!("`Attribute \"photon\" \"shadingmodel\" \"{name}\"` is not a shading model (matte, translucent, chrome, glass, water, dielectric, transparent, shader): the surface is matte to photons"),
                 ));
                 Model::Matte
             }
@@ -114,7 +114,10 @@ pub(crate) fn send<'f>(
             Asked::Files(_) => !reads_light(light),
             Asked::Own => light.photons > 0,
         };
-        if !wanted || !radius.is_finite() {
+        // An ambient light shines from nowhere: it has no photons to send, and is not
+        // asked for any (AIR's "nphotons" holds for every light declared after it).
+        let ambient = light.instance.shader.emission() == chiaro_vm::Emission::Ambient;
+        if !wanted || ambient || !radius.is_finite() {
             continue;
         }
         match Emitter::probe(light, (reach, aim), &mut frame, &mut report) {
@@ -123,7 +126,7 @@ pub(crate) fn send<'f>(
             Err(why) => said.push((
                 "REN0106",
                 format!(
-                    "the light \"{}\" ({}) {why}: it sends no photons",
+                    "the light \"{}\" ({}) {why}, so it sends no photons",
                     light.handle,
                     light.instance.shader.name()
                 ),

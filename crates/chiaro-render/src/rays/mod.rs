@@ -10,6 +10,7 @@
 //! camera turned to face it, `ShadingRate` pixels a micropolygon.
 
 mod camera;
+mod captured;
 mod cone;
 mod diffuse;
 mod gather;

@@ -17,12 +17,13 @@ use chiaro_math::buffers;
 use chiaro_vm::{RendererCall, Report};
 use rayon::prelude::*;
 
+use super::captured::{at_point, Capture};
 use super::trace::{batches, Met, BATCH, PAST};
 use super::{RayScene, Tracer, PHOTON};
 use crate::calls::{blacken, optional, visited};
 use crate::photons::emit::Emitter;
 use crate::photons::map::{Gather, Photon, PhotonMap};
-use crate::photons::scatter::Model;
+use crate::photons::scatter::{Fate, Model};
 use crate::reyes::{Hider, Primitive};
 use crate::scene::FrameServices;
 use crate::visibility::HitMode;
@@ -99,8 +100,12 @@ pub(crate) fn meets_turning(
     false
 }
 
+/// The numbers a photon's fate at a surface is drawn with: the choice, and a diffuse
+/// direction's two.
+type Drawn = (f32, (f32, f32));
+
 /// Numbers in [0, 1) for photon `id`'s bounce `bounce` of light `salt`.
-fn numbers(salt: u32, id: u32, bounce: u32) -> (f32, (f32, f32)) {
+fn numbers(salt: u32, id: u32, bounce: u32) -> Drawn {
     let key = crate::hammersley::key([id as f32, salt as f32, 0.0], 0x7068_6f74);
     let (pick, a) = crate::hammersley::jittered(key, 2 * bounce + 1);
     let (b, _) = crate::hammersley::jittered(key, 2 * bounce + 2);
@@ -197,43 +202,15 @@ impl Pass<'_> {
             let hits: Vec<Met<'_>> = met.iter().map(|(m, _, _)| *m).collect();
             let mut next = Vec::new();
             for batch in batches(&hits, BATCH) {
-                let group = &hits[batch.clone()];
-                let prim = group[0].prim;
-                let (side, per) = (self.scene.side(prim), self.scene.points_per_hit(prim));
-                let regions: Vec<_> = group.iter().map(|m| m.region).collect();
-                let n = per * group.len();
-                let mut origins = buffers::take(3 * n);
-                for (b, m) in group.iter().enumerate() {
-                    for k in 0..3 {
-                        origins[k * n + per * b..k * n + per * (b + 1)].fill(m.origin[k]);
-                    }
-                }
-                let s = self.hider.shade_blocks(
-                    &self.prims[prim],
-                    (&regions, side),
-                    (&origins, HitMode::Primitive),
-                    Some(&[]),
-                    frame,
-                    report,
-                );
-                buffers::give(origins);
+                let prim = hits[batch.start].prim;
+                let fates = self.fates(&met[batch.clone()], &live, (salt, bounce), frame, report);
                 let bias = self.prims[prim].attributes.rays.bias;
-                for (b, &(m, i, t)) in met[batch].iter().enumerate() {
-                    let k = per * b + m.corner;
-                    let at = |v: &[f32]| [v[k], v[n + k], v[2 * n + k]];
-                    let (ng, cs) = (at(&s.ng), at(&s.ci));
-                    let length = (ng[0] * ng[0] + ng[1] * ng[1] + ng[2] * ng[2]).sqrt();
-                    if length.is_nan() || length <= 0.0 {
+                for (&(_, i, t), fate) in met[batch].iter().zip(fates) {
+                    let Some(fate) = fate else {
                         continue;
-                    }
-                    let ng = ng.map(|x| x / length);
+                    };
                     let photon = &live[i];
                     let hit = std::array::from_fn(|c| photon.org[c] + t * photon.dir[c]);
-                    let fate = self.models[prim].scatter(
-                        (photon.dir, photon.power),
-                        (ng, cs),
-                        numbers(salt, photon.id, bounce),
-                    );
                     if let Some(power) = fate.stored {
                         let stored = Photon {
                             p: hit,
@@ -258,11 +235,192 @@ impl Pass<'_> {
                         });
                     }
                 }
-                s.recycle();
             }
             live = next;
         }
         landed
+    }
+
+    /// What becomes of the photons of one batch of hits on one primitive (`met`, each
+    /// with its photon's place in `live` and its distance): the surface diced and
+    /// displaced where each landed gives its normal and colour, and its model the fate;
+    /// `None` where the surface has no normal there.
+    fn fates(
+        &self,
+        met: &[(Met<'_>, usize, f32)],
+        live: &[Live],
+        (salt, bounce): (u32, u32),
+        frame: &mut FrameServices<'_>,
+        report: &mut Report,
+    ) -> Vec<Option<Fate>> {
+        let prim = met[0].0.prim;
+        let (side, per) = (self.scene.side(prim), self.scene.points_per_hit(prim));
+        let regions: Vec<_> = met.iter().map(|(m, _, _)| m.region).collect();
+        let n = per * met.len();
+        let mut origins = buffers::take(3 * n);
+        for (b, (m, _, _)) in met.iter().enumerate() {
+            for k in 0..3 {
+                origins[k * n + per * b..k * n + per * (b + 1)].fill(m.origin[k]);
+            }
+        }
+        let model = self.models[prim];
+        let s = self.hider.shade_blocks(
+            &self.prims[prim],
+            (&regions, side),
+            (&origins, HitMode::Primitive),
+            Some(&[]),
+            frame,
+            report,
+        );
+        let numbers: Vec<_> = met
+            .iter()
+            .map(|(_, i, _)| numbers(salt, live[*i].id, bounce))
+            .collect();
+        let corners: Vec<usize> = met
+            .iter()
+            .enumerate()
+            .map(|(b, (m, _, _))| per * b + m.corner)
+            .collect();
+        let turned = (model == Model::Shader).then(|| {
+            self.shader_rays(
+                prim,
+                (&regions, side),
+                &origins,
+                (&corners, &numbers),
+                frame,
+                report,
+            )
+        });
+        buffers::give(origins);
+        let at = |v: &[f32], k: usize| [v[k], v[n + k], v[2 * n + k]];
+        let fates = met
+            .iter()
+            .enumerate()
+            .map(|(b, (_, i, _))| {
+                let k = corners[b];
+                let (ng, cs) = (at(&s.ng, k), at(&s.ci, k));
+                let length = (ng[0] * ng[0] + ng[1] * ng[1] + ng[2] * ng[2]).sqrt();
+                if length.is_nan() || length <= 0.0 {
+                    return None;
+                }
+                let photon = &live[*i];
+                if let Some(Some(fate)) =
+                    turned.as_ref().map(|t| t[b].fate(photon.power, numbers[b]))
+                {
+                    return Some(fate);
+                }
+                let ng = ng.map(|x| x / length);
+                Some(model.scatter((photon.dir, photon.power), (ng, cs), numbers[b]))
+            })
+            .collect();
+        s.recycle();
+        fates
+    }
+
+    /// The rays the surface shader of `prim` casts at the hits (`corners` of the blocks
+    /// of `regions`), and their weights (`captured`), for each hit its numbers drawing
+    /// among them.
+    fn shader_rays(
+        &self,
+        prim: usize,
+        (regions, side): (&[chiaro_geom::Region<'_>], usize),
+        origins: &[f32],
+        (corners, numbers): (&[usize], &[Drawn]),
+        frame: &mut FrameServices<'_>,
+        report: &mut Report,
+    ) -> Vec<Turned> {
+        let unlit = Primitive {
+            lights: &[],
+            ..self.prims[prim]
+        };
+        let mut run = |only: Option<Vec<usize>>, report: &mut Report| {
+            let mut capture = Capture {
+                frame: &mut *frame,
+                calls: Vec::new(),
+                only,
+            };
+            let s = self.hider.shade_blocks(
+                &unlit,
+                (regions, side),
+                (origins, HitMode::Shader),
+                Some(&[]),
+                &mut capture,
+                report,
+            );
+            let n = s.ci.len() / 3;
+            let ci: Vec<[f32; 3]> = corners
+                .iter()
+                .map(|&k| [s.ci[k], s.ci[n + k], s.ci[2 * n + k]])
+                .collect();
+            s.recycle();
+            (ci, capture.calls)
+        };
+        let (total, calls) = run(None, report);
+        let rays: Vec<Vec<(usize, [f32; 3])>> =
+            corners.iter().map(|&k| at_point(&calls, k)).collect();
+        // Each hit's ray drawn among those its shader cast there.
+        let chosen: Vec<usize> = rays
+            .iter()
+            .zip(numbers)
+            .map(|(r, (_, (a, _)))| ((a * r.len() as f32) as usize).min(r.len().saturating_sub(1)))
+            .collect();
+        let several = rays.iter().any(|r| r.len() > 1);
+        let weights = if several {
+            let points = calls.first().map_or(0, Vec::len);
+            let mut only = vec![usize::MAX; points];
+            for (b, &k) in corners.iter().enumerate() {
+                if let Some(&(call, _)) = rays[b].get(chosen[b]) {
+                    only[k] = call;
+                }
+            }
+            run(Some(only), report).0
+        } else {
+            total.clone()
+        };
+        rays.into_iter()
+            .zip(chosen)
+            .zip(total.into_iter().zip(weights))
+            .map(|((rays, chosen), (total, weight))| Turned {
+                count: rays.len(),
+                along: rays.get(chosen).map(|(_, d)| *d),
+                total,
+                weight,
+            })
+            .collect()
+    }
+}
+
+/// What a surface's shader does to a photon at one hit: how many rays it casts there,
+/// the one drawn, the weight of them all together and of the one drawn.
+struct Turned {
+    count: usize,
+    along: Option<[f32; 3]>,
+    total: [f32; 3],
+    weight: [f32; 3],
+}
+
+impl Turned {
+    /// The photon's fate: on along the ray drawn, with the chance of the rays' mean
+    /// weight, its power the ray's weight over the chance of taking it; else stored, over
+    /// the chance of that. `None` where the shader casts no ray there (it is then matte).
+    fn fate(&self, power: [f32; 3], (pick, _): Drawn) -> Option<Fate> {
+        let along = self.along.filter(|_| self.count > 0)?;
+        let length = (along[0] * along[0] + along[1] * along[1] + along[2] * along[2]).sqrt();
+        let mean = |c: [f32; 3]| (c[0] + c[1] + c[2]) / 3.0;
+        let chance = mean(self.total).clamp(0.0, 1.0);
+        if pick < chance && length > 0.0 {
+            let k = self.count as f32 / chance;
+            let power = std::array::from_fn(|c| power[c] * self.weight[c].max(0.0) * k);
+            return Some(Fate {
+                stored: None,
+                onward: Some((along.map(|x| x / length), power, true)),
+            });
+        }
+        let absorbed = 1.0 - chance;
+        Some(Fate {
+            stored: (absorbed > 1e-6).then(|| power.map(|x| x / absorbed)),
+            onward: None,
+        })
     }
 }
 
