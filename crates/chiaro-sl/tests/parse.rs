@@ -226,6 +226,8 @@ fn standard_shaders_parse() {
             "arealight",
             "background",
             "bumpy",
+            "caustic",
+            "causticlight",
             "clamptoalpha",
             "constant",
             "defaultsurface",
