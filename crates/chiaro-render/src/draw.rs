@@ -492,6 +492,25 @@ pub(crate) struct Queued {
     /// thousand spheres made thirty allocations each copying them.
     pub surface: Arc<Instance>,
     pub lights: Arc<Vec<Light>>,
+    /// BakeAIR's `"constant string bakemap_X" "map"`: the variable and the map (`bake`).
+    pub bakes: Vec<crate::bake::Asked>,
+}
+
+/// BakeAIR's requests among a primitive's parameters: `"bakemap_X" "map"`, the variable
+/// `X` and the display `map`.
+fn bakes(call: &CallRef<'_>) -> Vec<crate::bake::Asked> {
+    call.params
+        .iter()
+        .filter_map(|p| {
+            let var = p.name.strip_prefix("bakemap_")?;
+            let map = match &p.value {
+                chiaro_ri::Value::Str(s) => s.clone(),
+                chiaro_ri::Value::Strs(v) => v.first()?.clone(),
+                _ => return None,
+            };
+            Some((var.to_owned(), map))
+        })
+        .collect()
 }
 
 /// The surface shader and the lights the last primitive was queued with.
@@ -646,15 +665,21 @@ impl Renderer {
         }
         let object_to_camera = self.state.object_to_camera();
         let what = format!("`{}`", call.request.name());
-        self.queue(ctx, vec![(surfaces.shared(), object_to_camera, what)]);
+        let bakes = bakes(&call);
+        self.queue(
+            ctx,
+            vec![(surfaces.shared(), object_to_camera, what)],
+            bakes,
+        );
     }
 
     /// Queues surfaces, each with its object-to-camera matrix and what drew it, under the
-    /// current attributes, surface shader and lights.
+    /// current attributes, surface shader and lights, with what they are to bake.
     pub(crate) fn queue(
         &mut self,
         ctx: &mut Ctx<'_>,
         placed: Vec<(Arc<Vec<Piece>>, Matrix4, String)>,
+        bakes: Vec<crate::bake::Asked>,
     ) {
         if self.camera.is_none() || placed.is_empty() {
             return;
@@ -692,6 +717,7 @@ impl Renderer {
                 object_to_camera,
                 surface: Arc::clone(&surface),
                 lights: Arc::clone(&lights),
+                bakes: bakes.clone(),
             });
         }
     }

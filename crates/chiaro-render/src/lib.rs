@@ -13,6 +13,7 @@ mod forward;
 
 pub mod aov;
 mod area;
+mod bake;
 mod blobby;
 pub mod buckets;
 mod calls;

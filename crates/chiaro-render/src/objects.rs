@@ -178,7 +178,7 @@ impl Renderer {
                 (Arc::clone(&p.pieces), p.transform * object_to_camera, what)
             })
             .collect();
-        self.queue(ctx, placed);
+        self.queue(ctx, placed, Vec::new());
     }
 }
 

@@ -475,6 +475,28 @@ impl Hider<'_> {
         shaded.seen.iter().any(|s| *s).then_some(shaded)
     }
 
+    /// Shades a piece diced whole (`d`, in its own parameters rather than the camera's)
+    /// as the camera would, keeping `channels`: what baking lays out over the piece's
+    /// texture coordinates.
+    pub(crate) fn shade_diced(
+        &self,
+        prim: &Primitive<'_>,
+        d: &Diced,
+        channels: &[Channel],
+        frame: &mut dyn RendererServices,
+        report: &mut Report,
+    ) -> Surfaced {
+        let n = d.nu * d.nv;
+        let layout = Layout {
+            rows: d.nv,
+            du: filled(n, d.du),
+            dv: filled(n, d.dv),
+            snaps: &[],
+        };
+        let stage = Stage::Shaded(Eye::Camera(None), channels);
+        self.surfaced::<false>(prim, d, layout, stage, frame, report)
+    }
+
     /// Where a diced grid's points end up in camera space once displaced, and the
     /// surface's oriented geometric normals there (3 planes each): what rays meet and
     /// what area lights shine from.

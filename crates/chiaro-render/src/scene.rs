@@ -215,6 +215,8 @@ pub struct Renderer {
     statistics_forced: bool,
     /// The files written, in order.
     pub written: Vec<PathBuf>,
+    /// The maps the world baked (`bake`), by the display each is written as.
+    pub(crate) baked: Vec<(Display, Film)>,
     /// Told of each bucket done: buckets done, buckets in the frame.
     pub(crate) progress: Option<Progress>,
     /// The requests reported as not rendered yet, so each is said once.
@@ -248,6 +250,7 @@ impl Renderer {
             library,
             output_dir: output_dir.to_owned(),
             written: Vec::new(),
+            baked: Vec::new(),
             report: Report::new(),
             textures: crate::textures::Texturing::new(output_dir),
         }
@@ -387,7 +390,13 @@ impl Renderer {
             flush(&services.printed);
         }
         film.expose(&options.exposure);
+        // Baked maps are data (positions, normals): written as baked, not exposed.
+        let baked = std::mem::take(&mut self.baked);
         for d in options.outputs() {
+            let film = baked
+                .iter()
+                .find(|(b, _)| b.name == d.name)
+                .map_or(&film, |(_, f)| f);
             let d = match self.frame {
                 Some(n) if d.name.contains('#') => Display {
                     name: d.name.replace('#', &format!("{n:04}")),
@@ -397,7 +406,7 @@ impl Renderer {
             };
             let quantize = (&options.color, &options.depth);
             let views = self.camera.as_ref().map(Camera::shadow_views);
-            match display::write(&d, &film, quantize, &self.output_dir, views.as_ref()) {
+            match display::write(&d, film, quantize, &self.output_dir, views.as_ref()) {
                 Ok(written) => {
                     for w in written {
                         for note in w.notes {

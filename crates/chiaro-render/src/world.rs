@@ -334,7 +334,6 @@ impl Renderer {
             }
             scene
         });
-        drop(pieces);
         let mut rays = rays;
         if let (Some(asked), Some(scene)) = (photons, rays.as_mut()) {
             let begun = Instant::now();
@@ -383,6 +382,37 @@ impl Renderer {
                 }
             }
         }
+        let asked: Vec<(usize, Vec<crate::bake::Asked>)> = queued
+            .iter()
+            .enumerate()
+            .filter(|(_, q)| !q.bakes.is_empty())
+            .map(|(i, q)| (i, q.bakes.clone()))
+            .collect();
+        if !asked.is_empty() {
+            let of = |from: usize| FrameServices {
+                tracer: rays.as_ref().map(|scene| {
+                    Tracer::of_camera(scene, (&prims, &hider), from, options.max_ray_depth)
+                }),
+                ..services()
+            };
+            let (baked, report, said) =
+                crate::bake::bake(&asked, (&prims, &pieces), &hider, options, &of);
+            self.report.merge(report);
+            for s in said {
+                ctx.warning("REN0110", s);
+            }
+            self.baked = baked;
+            // A frame that only bakes films nothing from its camera.
+            if options
+                .outputs()
+                .iter()
+                .all(|d| self.baked.iter().any(|(b, _)| b.name == d.name))
+            {
+                stats.planning = start.elapsed();
+                return None;
+            }
+        }
+        drop(pieces);
         stats.planning = start.elapsed();
         stats.jobs = jobs.len();
 
@@ -406,18 +436,8 @@ impl Renderer {
                 camera: Some(&camera),
                 state,
                 printed: String::new(),
-                tracer: rays.as_ref().map(|scene| Tracer {
-                    scene,
-                    prims: &prims,
-                    hider: &hider,
-                    from: job.prim,
-                    depth: 0,
-                    max_depth: options.max_ray_depth,
-                    leads: None,
-                    label: "",
-                    hits: None,
-                    diffuse_depth: 0,
-                    diffuse_rays: false,
+                tracer: rays.as_ref().map(|scene| {
+                    Tracer::of_camera(scene, (&prims, &hider), job.prim, options.max_ray_depth)
                 }),
                 report: Report::new(),
                 textures,
@@ -474,19 +494,7 @@ impl Renderer {
             let Some(scene) = &rays else { return };
             let begun = Instant::now();
             let mut services = services();
-            let tracer = Tracer {
-                scene,
-                prims: &prims,
-                hider: &hider,
-                from: 0,
-                depth: 0,
-                max_depth: options.max_ray_depth,
-                leads: None,
-                label: "",
-                hits: None,
-                diffuse_depth: 0,
-                diffuse_rays: false,
-            };
+            let tracer = Tracer::of_camera(scene, (&prims, &hider), 0, options.max_ray_depth);
             let points = tracer.camera_rays(&eye, samples, &channels, &mut services);
             shaded.fetch_add(points, Ordering::Relaxed);
             let report = std::mem::take(&mut services.report);

@@ -120,6 +120,9 @@ const PREDECLARED: &[(&str, &str)] = &[
     ("refractioncolor", "uniform color"),
     ("ior", "uniform float"),
     ("max_raylevel", "uniform integer"),
+    // Scoped by their category (`Dictionary::resolve_in`): BakeAIR's dicing.
+    ("divide:u", "uniform integer"),
+    ("divide:v", "uniform integer"),
 ];
 
 /// Token name → declaration, scoped like the RI spec's `Declare`: declarations persist until
@@ -178,6 +181,30 @@ impl Dictionary {
     }
 
     /// Resolves a parameter-list token: inline declarations win, then `Declare`d names.
+    /// `resolve`, a name undeclared on its own looked for as declared for the category
+    /// `scope` of the `Attribute` or `Option` it is given to (`"divide:u"`).
+    pub fn resolve_in<'a>(
+        &self,
+        scope: Option<&str>,
+        token: &'a str,
+    ) -> Result<Resolved<'a>, ResolveError> {
+        let found = self.resolve(token);
+        match (found, scope) {
+            (Err(ResolveError::Undeclared { suggestion }), Some(scope)) => {
+                let name = token.trim();
+                match self.map.get(&format!("{scope}:{name}")) {
+                    Some(&decl) => Ok(Resolved {
+                        name,
+                        decl,
+                        inline: false,
+                    }),
+                    None => Err(ResolveError::Undeclared { suggestion }),
+                }
+            }
+            (found, _) => found,
+        }
+    }
+
     pub fn resolve<'a>(&self, token: &'a str) -> Result<Resolved<'a>, ResolveError> {
         let parsed = parse_token(token).map_err(ResolveError::Malformed)?;
         if let Some(decl) = parsed.decl {

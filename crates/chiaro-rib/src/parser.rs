@@ -113,8 +113,14 @@ impl<'s> Parser<'s> {
                 None => args.push(self.arg(request, span, i, signature[i], color_samples, diag)?),
             }
         }
+        // `Attribute`'s and `Option`'s category scopes a few names declared for it alone
+        // (`"divide" "u"`, not the primitive variable `u`).
+        let scope = match (request, args.first()) {
+            (Request::Attribute | Request::Option, Some(Value::Str(s))) => Some(s.clone()),
+            _ => None,
+        };
         let params = if request.takes_params() {
-            self.params(request, dict, color_samples, diag)?
+            self.params((request, scope.as_deref()), dict, color_samples, diag)?
         } else {
             ParamList::new()
         };
@@ -509,7 +515,7 @@ impl<'s> Parser<'s> {
     /// The parameter list after the positional arguments.
     fn params(
         &mut self,
-        request: Request,
+        (request, scope): (Request, Option<&str>),
         dict: &Dictionary,
         color_samples: usize,
         diag: &mut Diagnostics,
@@ -536,7 +542,7 @@ impl<'s> Parser<'s> {
                 }
             };
             self.consume();
-            if let Some(param) = self.param(&token, span, dict, color_samples, diag)? {
+            if let Some(param) = self.param((&token, scope), span, dict, color_samples, diag)? {
                 list.push(param);
             }
         }
@@ -545,13 +551,13 @@ impl<'s> Parser<'s> {
     /// One parameter's value; `None` when it was reported and dropped.
     fn param(
         &mut self,
-        token: &str,
+        (token, scope): (&str, Option<&str>),
         span: Span,
         dict: &Dictionary,
         color_samples: usize,
         diag: &mut Diagnostics,
     ) -> Result<Option<Param>, Bad> {
-        let (name, decl, origin) = match dict.resolve(token) {
+        let (name, decl, origin) = match dict.resolve_in(scope, token) {
             Ok(r) => {
                 let origin = if r.inline {
                     DeclOrigin::Inline

@@ -94,8 +94,9 @@ fn a_hundred_thousand_hairs_render_in_one_request() {
     }
 }
 
-/// `examples/hairyhead`, the tutorial's §4.5 in spirit: a NURBS scalp baked flat into maps
-/// of its positions and normals (`bake.rib`: `flatten` and `bakepn`), then grown with
+/// `examples/hairyhead`, the tutorial's §4.5: a NURBS scalp baked into maps of its
+/// positions and normals over its (s, t) (`bake.rib`, BakeAIR's `bakemap_P` and
+/// `bakemap_N`), then grown with
 /// 14,400 hairs by the procedure shader `growhair` from those maps (`hair.rib`), each pass
 /// rendered by the binary in a copy of the folder.
 #[test]

@@ -494,6 +494,29 @@ fn hidden(grid: &Grid, lane: usize) -> bool {
 }
 
 impl<'a> Tracer<'a> {
+    /// The rays of the shaders of a camera's grid (or camera ray) of primitive `from`:
+    /// at level 0, `max_depth` the most in a row.
+    pub(crate) fn of_camera(
+        scene: &'a RayScene,
+        (prims, hider): (&'a [Primitive<'a>], &'a Hider<'a>),
+        from: usize,
+        max_depth: u32,
+    ) -> Tracer<'a> {
+        Tracer {
+            scene,
+            prims,
+            hider,
+            from,
+            depth: 0,
+            max_depth,
+            leads: None,
+            label: "",
+            hits: None,
+            diffuse_depth: 0,
+            diffuse_rays: false,
+        }
+    }
+
     /// Answers `trace(P, R)` into the call's colour result: black at the points no sample
     /// sees.
     pub(crate) fn trace(&self, call: &mut RendererCall<'_>, frame: &mut FrameServices<'_>) {
