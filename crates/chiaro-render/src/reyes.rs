@@ -272,6 +272,17 @@ fn filled(n: usize, x: f32) -> Vec<f32> {
     v
 }
 
+/// The layout of a piece diced whole: one block, each point's steps the grid's.
+fn whole(d: &Diced) -> Layout<'static> {
+    let n = d.nu * d.nv;
+    Layout {
+        rows: d.nv,
+        du: filled(n, d.du),
+        dv: filled(n, d.dv),
+        snaps: &[],
+    }
+}
+
 /// Transforms the three planes of `v` by `f`.
 fn map_planes(v: &[f32], n: usize, f: impl Fn([f32; 3]) -> [f32; 3]) -> Vec<f32> {
     let mut out = buffers::take(3 * n);
@@ -486,15 +497,8 @@ impl Hider<'_> {
         frame: &mut dyn RendererServices,
         report: &mut Report,
     ) -> Surfaced {
-        let n = d.nu * d.nv;
-        let layout = Layout {
-            rows: d.nv,
-            du: filled(n, d.du),
-            dv: filled(n, d.dv),
-            snaps: &[],
-        };
         let stage = Stage::Shaded(Eye::Camera(None), channels);
-        self.surfaced::<false>(prim, d, layout, stage, frame, report)
+        self.surfaced::<false>(prim, d, whole(d), stage, frame, report)
     }
 
     /// Where a diced grid's points end up in camera space once displaced, and the
@@ -507,14 +511,7 @@ impl Hider<'_> {
         frame: &mut dyn RendererServices,
         report: &mut Report,
     ) -> (Vec<f32>, Vec<f32>) {
-        let n = d.nu * d.nv;
-        let layout = Layout {
-            rows: d.nv,
-            du: filled(n, d.du),
-            dv: filled(n, d.dv),
-            snaps: &[],
-        };
-        let s = self.surfaced::<false>(prim, d, layout, Stage::Displaced, frame, report);
+        let s = self.surfaced::<false>(prim, d, whole(d), Stage::Displaced, frame, report);
         (s.p, s.ng)
     }
 
