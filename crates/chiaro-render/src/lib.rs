@@ -14,6 +14,7 @@ mod forward;
 pub mod aov;
 mod area;
 mod bake;
+pub mod bakefile;
 mod blobby;
 pub mod buckets;
 mod calls;

@@ -131,6 +131,16 @@ impl RendererServices for FrameServices<'_> {
                 true
             }
             ("texture", _) => self.textures.texture(call, &self.options.texture_path),
+            ("bake", _) => {
+                let Some(name) = call.strings.first().cloned().flatten() else {
+                    return false;
+                };
+                let to = self.textures.output_file(&name);
+                if let Some(problem) = self.textures.baked.bake(call, to) {
+                    call.said.push(problem);
+                }
+                true
+            }
             ("bump", _) => crate::textures::bump(call),
             ("environment", _) if !raytraced => {
                 self.textures.environment(call, &self.options.texture_path)
@@ -417,6 +427,9 @@ impl Renderer {
                 }
                 Err(e) => ctx.error("REN0021", e),
             }
+        }
+        for problem in self.textures.baked.write_all() {
+            ctx.error("REN0111", problem);
         }
         stats.film = start.elapsed();
         stats.tiles = self.textures.tile_stats();

@@ -70,6 +70,8 @@ pub struct Texturing {
     made: PathBuf,
     scenes: Vec<PathBuf>,
     found: Mutex<HashMap<String, Option<PathBuf>>>,
+    /// What shaders `bake()` this world, written when it ends.
+    pub(crate) baked: crate::bakefile::Samples,
 }
 
 impl Texturing {
@@ -84,6 +86,7 @@ impl Texturing {
             made: made.to_owned(),
             scenes: Vec::new(),
             found: Mutex::default(),
+            baked: Default::default(),
         }
     }
 

@@ -17,7 +17,9 @@ pub struct Args {
     /// `-byte`/`-short`/`-float`, `-envlatl` (a lat-long environment map), `-envcube` (a
     /// cube-face one: six pictures `px nx py ny pz nz` then the file, seen with `-fov`
     /// degrees, 90 by default), `-shadow` (a shadow map of a depth picture Chiaro
-    /// rendered), `-newer` (only where the pictures are newer than the file), `-verbose`.
+    /// rendered), `-bake N` (a texture of N × N texels of the samples of a file that
+    /// shaders wrote with `bake()`), `-newer` (only where the pictures are newer than the
+    /// file), `-verbose`.
     #[arg(trailing_var_arg = true, allow_hyphen_values = true, required = true)]
     words: Vec<String>,
 }
@@ -29,6 +31,8 @@ enum Kind {
     LatLong,
     Cube,
     Shadow,
+    /// A bake file's samples over this many texels a side.
+    Bake(usize),
 }
 
 /// The flags read.
@@ -104,6 +108,17 @@ fn parse(words: &[String], notes: &mut Vec<String>) -> Result<Request, String> {
             "-newer" => r.newer = true,
             "-verbose" => r.verbose = true,
             "-envcube" => r.kind = Kind::Cube,
+            "-bake" => {
+                let v = value("-bake")?;
+                let size = v
+                    .parse()
+                    .ok()
+                    .filter(|n: &usize| (1..=16384).contains(n))
+                    .ok_or_else(|| {
+                        format!("-bake takes the texels of a side (1 to 16384), not \"{v}\"")
+                    })?;
+                r.kind = Kind::Bake(size);
+            }
             "-sfilterwidth" | "-tfilterwidth" | "-filterwidth" => {
                 let flag = word.as_str();
                 let v = value(flag)?;
@@ -166,10 +181,19 @@ fn make(r: &Request) -> Result<(), String> {
             .map_err(|e| format!("cannot make {}: {e}", to.display()));
     }
     let from = &pictures[0];
+    if let Kind::Bake(size) = r.kind {
+        let baked = chiaro_render::bakefile::read(from)
+            .map_err(|e| format!("cannot read the bake file {}: {e}", from.display()))?;
+        let texels = chiaro_render::bakefile::texels(&baked, size);
+        let image = chiaro_texture::Image::new(size, size, baked.comps, texels);
+        let widths = r.widths.map(|w| w.unwrap_or(r.filter.natural_width()));
+        return chiaro_texture::make_texture(&image, r.wrap, (r.filter, widths), to)
+            .map_err(|e| format!("cannot make {} of {}: {e}", to.display(), from.display()));
+    }
     let mut image = read(from)?;
     let wrap = match r.kind {
         Kind::LatLong => [Wrap::Periodic, Wrap::Clamp],
-        Kind::Texture | Kind::Cube | Kind::Shadow => r.wrap,
+        Kind::Texture | Kind::Cube | Kind::Shadow | Kind::Bake(_) => r.wrap,
     };
     let widths = r.widths.map(|w| w.unwrap_or(r.filter.natural_width()));
     let scale = widths.map(|w| w / r.filter.natural_width());
@@ -196,7 +220,7 @@ fn make(r: &Request) -> Result<(), String> {
         }
     }
     let written = match r.kind {
-        Kind::Texture | Kind::Cube => {
+        Kind::Texture | Kind::Cube | Kind::Bake(_) => {
             chiaro_texture::make_texture(&image, wrap, (r.filter, widths), to)
         }
         Kind::LatLong => chiaro_texture::make_latlong(&image, (r.filter, widths), to),

@@ -67,3 +67,55 @@ fn baked_maps_read_back_as_textures_give_the_values_where_the_primitive_is() {
         percentile(&cosine, 0.02)
     );
 }
+
+/// Runs the `chiaro` binary in `out` with `args`; what it reported, which must be nothing.
+fn chiaro(out: &Path, args: &[&str]) {
+    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
+        .args(args)
+        .current_dir(out)
+        .output()
+        .expect("chiaro runs");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.success() && stderr.is_empty(),
+        "{args:?}: {stderr}"
+    );
+}
+
+#[test]
+fn bake_and_txmake_bake_make_a_texture_of_what_the_shader_gave() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testsuite/bake");
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bake-prman");
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
+    let shaders = format!("{}:&", dir.join("shaders").display());
+    let scene = |name: &str| dir.join(name).display().to_string();
+    let render = |rib: &str| {
+        chiaro(
+            &out,
+            &["render", "--shaders", &shaders, "-o", ".", &scene(rib)],
+        );
+    };
+    render("scene.rib");
+    render("bake.rib");
+    chiaro(
+        &out,
+        &["txmake", "-bake", "128", "ball.bake", "ballbake.tex"],
+    );
+    render("readbake.rib");
+    let back = read_float_tiff(&out.join("readbake.tif"));
+    let colour: Vec<f32> = back
+        .px
+        .iter()
+        .filter(|c| c[3] > 0.99)
+        .map(|c| c[1])
+        .collect();
+    assert!(colour.len() > 900, "{} pixels on the sphere", colour.len());
+    // The camera's shading points are about a texel apart: within their spacing.
+    assert!(
+        percentile(&colour, 0.5) < 0.008 && percentile(&colour, 0.9) < 0.02,
+        "colours baked {} / {} from the pattern",
+        percentile(&colour, 0.5),
+        percentile(&colour, 0.9)
+    );
+}
