@@ -228,6 +228,26 @@ impl Checker<'_> {
             return None;
         };
         self.facts.calls.insert(id, Callee::Builtin(chosen));
+        // `point texture(...)`: no form gives a point, so the float one is read and its
+        // value put in each component, which is seldom what was meant.
+        let colour_form = candidates.iter().any(|b| ret(b) == Ty::Color);
+        if let Some(wanted @ (Ty::Point | Ty::Vector | Ty::Normal)) = expected {
+            if ret(chosen) == Ty::Float && colour_form {
+                let d = Diagnostic::warning(
+                    "SL0561",
+                    format!(
+                        "`{}` gives a float or a color, not a {wanted}: the float form is read, its one channel put in each component",
+                        chosen.name
+                    ),
+                )
+                .at(span, "")
+                .note(format!(
+                    "to read three channels, call `color {}(...)` and make the {wanted} of its components",
+                    chosen.name
+                ));
+                self.emit(d);
+            }
+        }
         if matches!(chosen.name, "printf" | "format" | "ribprintf") {
             self.format_arguments(chosen.name, args, &types);
         }
