@@ -14,7 +14,8 @@
 //! projection map): each cell's directions are tried by four rays, and only cells where
 //! one meets a mirror or glass first (and their neighbours) are drawn from. The photons
 //! that would only have lit diffuse surfaces directly are not sent, so the caustic maps
-//! hold some thirty times the photons for the mirror box of the tutorial.
+//! hold more photons for as many sent: 4.6 times as many (14 922 of 100 000, were 3 249)
+//! for the mirror box of the tutorial, whose spotlight lights the floor around the box too.
 
 use std::f32::consts::{PI, TAU};
 
