@@ -235,6 +235,15 @@ impl Renderer {
         };
         let maps =
             crate::rays::called(&prims, "caustic") || crate::rays::called(&prims, "photonmap");
+        let named_maps = prims
+            .iter()
+            .any(|p| p.attributes.user.contains_key("photon:causticmap"));
+        if crate::rays::called(&prims, "caustic") && photons.is_none() && !named_maps {
+            ctx.warning(
+                "REN0113",
+                "caustic() reads the frame's own photons (AIR's one pass), but no light sends any: declare a light under `Attribute \"light\" \"nphotons\" [n]`, or name a photon map file with `Attribute \"photon\" \"causticmap\"`",
+            );
+        }
         let shadows = crate::rays::called(&prims, "transmission")
             || crate::rays::called(&prims, "visibility")
             || traced_shadows(&prims);
