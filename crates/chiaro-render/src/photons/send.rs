@@ -147,7 +147,10 @@ pub(crate) fn send<'f>(
         .filter(|(_, count)| *count > 0)
         .collect();
     said.dedup();
-    if kept.iter().all(|k| k.caustic.is_none() && k.global.is_none()) {
+    if kept
+        .iter()
+        .all(|k| k.caustic.is_none() && k.global.is_none())
+    {
         said.push((
             "REN0112",
             "the photon hider sends photons, but no surface names a map to keep them in (`Attribute \"photon\" \"causticmap\"` or `\"globalmap\"`): none are kept".into(),
