@@ -30,6 +30,8 @@ pub struct FrameStats {
     pub irradiance_caches: usize,
     /// Photons sent by the frame's lights, those stored, and the time they took.
     pub photons: Option<(u64, usize, Duration)>,
+    /// The photon maps a photon pass wrote, with their photons.
+    pub photon_maps: Vec<(String, usize)>,
     /// What the tile cache read of made textures, and let go to stay within its bound.
     pub tiles: chiaro_texture::TileStats,
 }
@@ -101,6 +103,9 @@ impl FrameStats {
                 "  photons         {sent} sent, {stored} stored, {:.3} s",
                 secs(took)
             ));
+        }
+        for (path, count) in &self.photon_maps {
+            out.push(format!("  photon map      {path}: {count} photons"));
         }
         let t = &self.tiles;
         if t.reads > 0 {

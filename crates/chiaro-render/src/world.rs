@@ -383,8 +383,8 @@ impl Renderer {
                         ctx.error("REN0109", problem);
                     }
                     for (path, count) in written {
-                        eprintln!("{path}: {count} photons");
-                        self.written.push(path.into());
+                        self.written.push(path.clone().into());
+                        stats.photon_maps.push((path, count));
                     }
                     stats.planning = start.elapsed();
                     return Some(picture);
