@@ -33,9 +33,10 @@ const DOWN: usize = 128;
 /// The most points a light's shader is run over at once.
 const RUN: usize = 4096;
 
-/// A photon leaving its light.
+/// A photon leaving its light, and its number among the light's.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Start {
+    pub id: u32,
     pub org: [f32; 3],
     pub dir: [f32; 3],
     pub power: [f32; 3],
@@ -304,7 +305,8 @@ impl<'l> Emitter<'l> {
                 radius,
                 sampler,
             } => {
-                let dirs: Vec<[f32; 3]> = range.clone().map(|k| sampler.draw(square(k))).collect();
+                let ids: Vec<u32> = range.clone().collect();
+                let dirs: Vec<[f32; 3]> = ids.iter().map(|&k| sampler.draw(square(k))).collect();
                 let probes: Vec<[f32; 3]> = dirs.iter().map(|d| add(*at, *d, *radius)).collect();
                 let facing: Vec<[f32; 3]> = dirs.iter().map(|d| d.map(|x| -x)).collect();
                 let (_, cl) = run(self.light, &probes, &facing, services, report);
@@ -315,6 +317,7 @@ impl<'l> Emitter<'l> {
                         let density = sampler.density(dirs[i]);
                         let c = [cl[i], cl[m + i], cl[2 * m + i]];
                         (density > 0.0 && c.iter().any(|x| *x > 0.0)).then(|| Start {
+                            id: ids[i],
                             org: *at,
                             dir: dirs[i],
                             power: c.map(|x| x * r2 / (count as f32 * density)),
@@ -327,9 +330,10 @@ impl<'l> Emitter<'l> {
                     return Vec::new();
                 };
                 let r = reach.radius;
-                let starts: Vec<[f32; 3]> = range
-                    .clone()
-                    .map(|k| {
+                let ids: Vec<u32> = range.clone().collect();
+                let starts: Vec<[f32; 3]> = ids
+                    .iter()
+                    .map(|&k| {
                         let (a, b) = square(k);
                         let (rho, phi) = (r * a.sqrt(), TAU * b);
                         let across = add(u.map(|x| x * rho * phi.cos()), v, rho * phi.sin());
@@ -344,6 +348,7 @@ impl<'l> Emitter<'l> {
                     .filter_map(|i| {
                         let c = [cl[i], cl[m + i], cl[2 * m + i]];
                         c.iter().any(|x| *x > 0.0).then(|| Start {
+                            id: ids[i],
                             org: starts[i],
                             dir: *dir,
                             power: c.map(|x| x * area / count as f32),

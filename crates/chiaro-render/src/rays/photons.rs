@@ -137,15 +137,14 @@ impl Pass<'_> {
                 let starts = emitter.emit(range.clone(), *count, salt, &mut frame, &mut report);
                 let live = starts
                     .into_iter()
-                    .zip(range.clone())
-                    .map(|(s, id)| Live {
+                    .map(|s| Live {
                         org: s.org,
                         dir: s.dir,
                         power: s.power,
                         tnear: 0.0,
                         specular: false,
                         diffuse: false,
-                        id,
+                        id: s.id,
                     })
                     .collect();
                 let landed = self.follow(live, salt, &mut frame, &mut report);
