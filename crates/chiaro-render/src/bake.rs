@@ -29,6 +29,10 @@ use crate::scene::FrameServices;
 /// The most micropolygons a piece is diced into along either direction for baking.
 const MOST: usize = 2048;
 
+/// The most points a piece is shaded in at once for baking: a map of 2048 texels a side
+/// diced whole would be four million.
+const GRID: usize = 65536;
+
 /// How many texels deep the values of a map spread past the primitive's edge.
 const SPREAD: usize = 2;
 
@@ -261,8 +265,10 @@ pub(crate) fn bake<'f>(
                 },
             ];
             let object = prim.object_to_camera.inverse().unwrap_or(Matrix4::IDENTITY);
-            for piece in pieces[p].iter() {
-                let (nu, nv) = counts(piece, prim, size);
+            let parts = pieces[p]
+                .iter()
+                .flat_map(|piece| crate::rays::fit(piece.clone(), counts(piece, prim, size), GRID));
+            for (piece, nu, nv) in parts {
                 let d = piece.dice(nu + 1, nv + 1);
                 let mut frame = services(p);
                 let s = hider.shade_diced(prim, &d, &channels, &mut frame, &mut report);

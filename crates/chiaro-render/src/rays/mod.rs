@@ -484,7 +484,11 @@ fn straying(piece: &Piece, m: &Matrix4, (ku, kv): (usize, usize)) -> Straying {
 }
 
 /// Splits a piece diced `(nu, nv)` until each part fits `grid_size` points.
-fn fit(piece: Piece, (nu, nv): (usize, usize), grid_size: usize) -> Vec<(Piece, usize, usize)> {
+pub(crate) fn fit(
+    piece: Piece,
+    (nu, nv): (usize, usize),
+    grid_size: usize,
+) -> Vec<(Piece, usize, usize)> {
     let mut out = Vec::new();
     let mut pending = vec![(piece, nu, nv)];
     while let Some((piece, nu, nv)) = pending.pop() {
