@@ -44,9 +44,14 @@ fn reads_light(light: &Light) -> bool {
 fn lights<'p>(prims: &'p [Primitive<'_>]) -> Vec<&'p Light> {
     let mut out: Vec<&Light> = Vec::new();
     for light in prims.iter().flat_map(|p| p.lights.iter()) {
+        // The same light: its handle, shader, parameters and place (two lights of one
+        // handle declared in turn are two).
         let same = |l: &&Light| {
+            let (a, b) = (&l.instance, &light.instance);
             l.handle == light.handle
-                && std::sync::Arc::ptr_eq(&l.instance.shader, &light.instance.shader)
+                && std::sync::Arc::ptr_eq(&a.shader, &b.shader)
+                && a.params == b.params
+                && a.spaces == b.spaces
         };
         if !out.iter().any(same) {
             out.push(light);
