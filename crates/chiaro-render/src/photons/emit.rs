@@ -7,8 +7,10 @@
 //! each photon's power is the light run again along its own direction over the density it
 //! was drawn with, so the photons' power sums to the light's whatever the layout. A light
 //! shining from one direction (`solar`) sends its photons in parallel across a disc that
-//! covers the scene. Lights that shine from no one point (area lights, `envlight`) and
-//! ambient lights send none, said once.
+//! covers the scene. Area lights and lights shining from no one point send none, and say
+//! so; ambient lights shine from nowhere and send none, and lights that read the scene's
+//! light rather than give their own (caustic lights, `envlight`) are not asked
+//! (`send::reads_light`).
 //!
 //! Where only caustics are asked for, a point light's photons are aimed (Jensen's
 //! projection map): each cell's directions are tried by four rays, and only cells where
