@@ -49,10 +49,9 @@ struct Map {
 /// A primitive's request to bake: the variable, and the display it goes to.
 pub(crate) type Asked = (String, String);
 
-/// The variable a request names and the floats of its value.
-fn variable(name: &str) -> (String, usize) {
-    let comps = crate::aov::global_comps(name).unwrap_or(3);
-    (name.to_owned(), comps)
+/// The floats of the value of the variable a request names.
+fn comps_of(name: &str) -> usize {
+    crate::aov::global_comps(name).unwrap_or(3)
 }
 
 /// By point of a diced and shaded piece, its `(s, t)`: the shaded `s` and `t`.
@@ -124,38 +123,8 @@ impl Map {
     /// `SPREAD` texels deep.
     fn spread(&mut self) {
         let mut reached = self.covered.clone();
-        for _ in 0..SPREAD {
-            let before = reached.clone();
-            for y in 0..self.height {
-                for x in 0..self.width {
-                    let at = y * self.width + x;
-                    if before[at] {
-                        continue;
-                    }
-                    let mut sum = vec![0.0f32; self.comps];
-                    let mut count = 0;
-                    for (dx, dy) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
-                        let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                        if nx < 0 || ny < 0 || nx >= self.width as i64 || ny >= self.height as i64 {
-                            continue;
-                        }
-                        let near = ny as usize * self.width + nx as usize;
-                        if before[near] {
-                            for (s, v) in sum.iter_mut().zip(&self.values[near * self.comps..]) {
-                                *s += v;
-                            }
-                            count += 1;
-                        }
-                    }
-                    if count > 0 {
-                        for (k, s) in sum.iter().enumerate() {
-                            self.values[at * self.comps + k] = s / count as f32;
-                        }
-                        reached[at] = true;
-                    }
-                }
-            }
-        }
+        let size = (self.width, self.height, self.comps);
+        crate::bakefile::fill_outwards(&mut self.values, &mut reached, size, SPREAD);
     }
 
     /// The map as a film for `display`: a variable's values as that channel (and as the
@@ -235,11 +204,10 @@ pub(crate) fn bake<'f>(
         let Some(&(_, first)) = wanting.first() else {
             continue;
         };
-        let (_, comps) = variable(first);
-        let mut map = Map::new(size.0, size.1, comps);
+        let mut map = Map::new(size.0, size.1, comps_of(first));
         for &(p, var) in &wanting {
             let prim = &prims[p];
-            let (name, comps) = variable(var);
+            let comps = comps_of(var);
             if comps != map.comps {
                 said.push(format!(
                     "`bakemap_{var}` bakes {comps} floats a texel into \"{}\", which another primitive fills with {}: it is left out",
@@ -249,7 +217,7 @@ pub(crate) fn bake<'f>(
             }
             let channels = [
                 Channel {
-                    name: name.clone(),
+                    name: var.to_owned(),
                     comps,
                     offset: 0,
                 },
@@ -279,7 +247,7 @@ pub(crate) fn bake<'f>(
                 let values: Vec<Vec<f32>> = (0..n)
                     .map(|i| {
                         let v: Vec<f32> = (0..comps).map(|k| s.aov[k * n + i]).collect();
-                        in_object(&name, v, &object, &prim.object_to_camera)
+                        in_object(var, v, &object, &prim.object_to_camera)
                     })
                     .collect();
                 for j in 0..nv {

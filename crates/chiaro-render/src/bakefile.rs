@@ -157,36 +157,50 @@ pub fn texels(baked: &Baked, size: usize) -> Vec<f32> {
         }
     }
     let mut filled: Vec<bool> = weight.iter().map(|w| *w > 0.0).collect();
-    while filled.iter().any(|f| !f) && filled.iter().any(|f| *f) {
-        let before = filled.clone();
-        for y in 0..size {
-            for x in 0..size {
-                let at = y * size + x;
+    fill_outwards(&mut sum, &mut filled, (size, size, comps), usize::MAX);
+    sum
+}
+
+/// Texels not `filled` (rows of `width`, `comps` floats each) take the mean of their
+/// filled neighbours across and down, ring by ring outwards, `rings` at most or until no
+/// more can be: what a map of a primitive holds past the primitive's edge.
+pub(crate) fn fill_outwards(
+    values: &mut [f32],
+    filled: &mut [bool],
+    (width, height, comps): (usize, usize, usize),
+    rings: usize,
+) {
+    for _ in 0..rings {
+        let before = filled.to_vec();
+        let mut grew = false;
+        for y in 0..height {
+            for x in 0..width {
+                let at = y * width + x;
                 if before[at] {
                     continue;
                 }
-                let near: Vec<usize> = [(0, -1i64), (0, 1), (-1i64, 0), (1, 0)]
-                    .iter()
-                    .map(|(dx, dy)| (x as i64 + dx, y as i64 + dy))
-                    .filter(|(nx, ny)| {
-                        (0..size as i64).contains(nx) && (0..size as i64).contains(ny)
-                    })
-                    .map(|(nx, ny)| ny as usize * size + nx as usize)
-                    .filter(|n| before[*n])
-                    .collect();
+                let near = [
+                    (x > 0).then(|| at - 1),
+                    (x + 1 < width).then(|| at + 1),
+                    (y > 0).then(|| at - width),
+                    (y + 1 < height).then(|| at + width),
+                ];
+                let near: Vec<usize> = near.into_iter().flatten().filter(|n| before[*n]).collect();
                 if near.is_empty() {
                     continue;
                 }
                 for k in 0..comps {
-                    let mean =
-                        near.iter().map(|n| sum[n * comps + k]).sum::<f32>() / near.len() as f32;
-                    sum[at * comps + k] = mean;
+                    let sum: f32 = near.iter().map(|n| values[n * comps + k]).sum();
+                    values[at * comps + k] = sum / near.len() as f32;
                 }
                 filled[at] = true;
+                grew = true;
             }
         }
+        if !grew {
+            return;
+        }
     }
-    sum
 }
 
 #[cfg(test)]

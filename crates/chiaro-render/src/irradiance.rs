@@ -301,11 +301,13 @@ pub(crate) struct Caches {
     written: Mutex<HashMap<Key, Written>>,
 }
 
-/// The first line of a cache file.
-const HEADER: &[u8] = b"chiaro irradiance cache 1\n";
-
-/// A record's floats in a file.
-const FLOATS: usize = 34;
+/// A cache file: its first line, and a record's floats.
+const FILE: crate::floatfile::Kind = crate::floatfile::Kind {
+    header: b"chiaro irradiance cache 1\n",
+    name: "irradiance cache",
+    records: "records",
+    floats: 34,
+};
 
 /// `m` applied to a record: its position as a point, its normal, gradients and open
 /// direction as directions (the camera's move being rigid).
@@ -329,44 +331,22 @@ fn moved(r: &Record, m: &Matrix4) -> Record {
 impl Cache {
     /// Writes the records to `path`, moved by `to_world`.
     pub fn write(&self, path: &Path, to_world: &Matrix4) -> std::io::Result<()> {
-        let mut bytes = Vec::with_capacity(HEADER.len() + 8 + self.records.len() * FLOATS * 4);
-        bytes.extend_from_slice(HEADER);
-        bytes.extend_from_slice(&(self.records.len() as u64).to_le_bytes());
-        for r in &self.records {
+        let floats = self.records.iter().flat_map(|r| {
             let r = moved(r, to_world);
-            let floats = r.p.iter().chain(&r.n).chain(std::iter::once(&r.radius));
-            let floats = floats
-                .chain(&r.value)
-                .chain(r.rotation.iter().flatten())
-                .chain(r.translation.iter().flatten())
-                .chain(&r.extra);
-            for f in floats {
-                bytes.extend_from_slice(&f.to_le_bytes());
-            }
-        }
-        std::fs::write(path, bytes)
+            let mut f = Vec::with_capacity(FILE.floats);
+            f.extend(r.p.iter().chain(&r.n).chain(std::iter::once(&r.radius)));
+            f.extend(r.value.iter().chain(r.rotation.iter().flatten()));
+            f.extend(r.translation.iter().flatten().chain(&r.extra));
+            f
+        });
+        FILE.write(path, self.records.len(), floats)
     }
 
     /// The records of the file at `path`, moved by `from_world` and filed for `maxerror`.
     pub fn read(path: &Path, from_world: &Matrix4, maxerror: f32) -> Result<Cache, String> {
-        let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
-        let body = bytes
-            .strip_prefix(HEADER)
-            .ok_or("it is not a Chiaro irradiance cache")?;
-        let (count, body) = body.split_at_checked(8).ok_or("it ends before its count")?;
-        let count = u64::from_le_bytes(count.try_into().unwrap_or_default()) as usize;
-        if body.len() != count.saturating_mul(FLOATS * 4) {
-            return Err(format!(
-                "it says {count} records but holds {} bytes of them",
-                body.len()
-            ));
-        }
+        let floats = FILE.read(path)?;
         let mut cache = Cache::default();
-        for chunk in body.chunks_exact(FLOATS * 4) {
-            let f: Vec<f32> = chunk
-                .chunks_exact(4)
-                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                .collect();
+        for f in floats.chunks_exact(FILE.floats) {
             let three = |at: usize| [f[at], f[at + 1], f[at + 2]];
             let record = Record {
                 p: three(0),

@@ -25,6 +25,7 @@ pub mod display;
 mod draw;
 pub mod film;
 pub mod filter;
+mod floatfile;
 mod graphics;
 mod hammersley;
 mod irradiance;

@@ -130,6 +130,13 @@ impl Texturing {
         self.made.join(name)
     }
 
+    /// Where a file a frame made earlier (a cache, a photon map) is read from: found as a
+    /// texture is (`find`), else beside the frame's pictures, where it would be written.
+    pub(crate) fn made_file(&self, name: &str, path: &[String]) -> PathBuf {
+        self.find(name, path)
+            .unwrap_or_else(|| self.output_file(name))
+    }
+
     /// The file a texture's name means: the name itself where it is a path that exists,
     /// else the first of the output folder, the folders of `path` (the search path) and
     /// the scenes' folders that holds it.

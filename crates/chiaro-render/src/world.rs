@@ -378,7 +378,7 @@ impl Renderer {
                     let crop = options.camera.crop_pixels();
                     let picture = crate::photons::send::picture(&landed, &camera, crop);
                     let (written, problems) =
-                        crate::photons::send::write(landed, &to_world, &services());
+                        crate::photons::send::write(landed, &to_world, textures);
                     for problem in problems {
                         ctx.error("REN0109", problem);
                     }

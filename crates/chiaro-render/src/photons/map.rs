@@ -28,8 +28,13 @@ pub struct PhotonMap {
     axes: Vec<u8>,
 }
 
-const HEADER: &[u8] = b"chiaro photon map 1\n";
-const FLOATS: usize = 9;
+/// A photon map file: its first line, and a photon's floats.
+const FILE: crate::floatfile::Kind = crate::floatfile::Kind {
+    header: b"chiaro photon map 1\n",
+    name: "photon map",
+    records: "photons",
+    floats: 9,
+};
 
 fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
@@ -156,39 +161,19 @@ impl PhotonMap {
 
     /// Writes the map to `path`, each photon moved by `to_world`.
     pub fn write(&self, path: &Path, to_world: &Matrix4) -> std::io::Result<()> {
-        let mut bytes = Vec::with_capacity(HEADER.len() + 8 + self.photons.len() * FLOATS * 4);
-        bytes.extend_from_slice(HEADER);
-        bytes.extend_from_slice(&(self.photons.len() as u64).to_le_bytes());
-        for p in &self.photons {
+        let floats = self.photons.iter().flat_map(|p| {
             let p = moved(p, to_world);
-            for f in p.p.iter().chain(&p.dir).chain(&p.power) {
-                bytes.extend_from_slice(&f.to_le_bytes());
-            }
-        }
-        std::fs::write(path, bytes)
+            p.p.into_iter().chain(p.dir).chain(p.power)
+        });
+        FILE.write(path, self.photons.len(), floats)
     }
 
     /// The map of the file at `path`, as it is stored (world space).
     pub fn read(path: &Path) -> Result<PhotonMap, String> {
-        let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
-        let body = bytes
-            .strip_prefix(HEADER)
-            .ok_or("it is not a Chiaro photon map")?;
-        let (count, body) = body.split_at_checked(8).ok_or("it ends before its count")?;
-        let count = u64::from_le_bytes(count.try_into().unwrap_or_default()) as usize;
-        if body.len() != count.saturating_mul(FLOATS * 4) {
-            return Err(format!(
-                "it says {count} photons but holds {} bytes of them",
-                body.len()
-            ));
-        }
-        let photons = body
-            .chunks_exact(FLOATS * 4)
-            .map(|chunk| {
-                let f: Vec<f32> = chunk
-                    .chunks_exact(4)
-                    .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                    .collect();
+        let photons = FILE
+            .read(path)?
+            .chunks_exact(FILE.floats)
+            .map(|f| {
                 let three = |at: usize| [f[at], f[at + 1], f[at + 2]];
                 Photon {
                     p: three(0),

@@ -16,7 +16,6 @@ pub(crate) mod scatter;
 pub(crate) mod send;
 
 use std::collections::HashMap;
-use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use chiaro_math::Matrix4;
@@ -48,7 +47,7 @@ impl Maps {
         }
         let from_world =
             chiaro_vm::RendererServices::space(frame, "world").unwrap_or(Matrix4::IDENTITY);
-        let path = found(frame, name);
+        let path = frame.textures.made_file(name, &frame.options.texture_path);
         let map = match PhotonMap::read(&path) {
             Ok(map) => Some(Arc::new(map.moved(&from_world))),
             Err(why) => {
@@ -62,13 +61,4 @@ impl Maps {
         files.insert(name.to_owned(), map.clone());
         map
     }
-}
-
-/// Where the map `name` is read from: found on the texture path, else beside the frame's
-/// pictures.
-fn found(frame: &FrameServices<'_>, name: &str) -> PathBuf {
-    let textures = frame.textures;
-    textures
-        .find(name, &frame.options.texture_path)
-        .unwrap_or_else(|| textures.output_file(name))
 }

@@ -194,13 +194,13 @@ pub(crate) fn send<'f>(
 pub(crate) fn write(
     landed: Landed,
     to_world: &chiaro_math::Matrix4,
-    frame: &FrameServices<'_>,
+    textures: &crate::textures::Texturing,
 ) -> (Vec<(String, usize)>, Vec<String>) {
     let mut written = Vec::new();
     let mut problems = Vec::new();
     for (name, photons) in landed.caustic.into_iter().chain(landed.global) {
         let map = PhotonMap::new(photons);
-        let path = frame.textures.output_file(&name);
+        let path = textures.output_file(&name);
         match map.write(&path, to_world) {
             Ok(()) => written.push((path.display().to_string(), map.len())),
             Err(e) => problems.push(format!(

@@ -427,8 +427,7 @@ impl Tracer<'_> {
             if !mode.contains('r') {
                 return Default::default();
             }
-            let file = textures.output_file(handle);
-            let found = textures.find(handle, path).unwrap_or(file);
+            let found = textures.made_file(handle, path);
             crate::irradiance::Cache::read(&found, &from_world, maxerror).unwrap_or_else(|why| {
                 problem = Some(format!(
                     "cannot read the irradiance cache {} ({why}): it starts empty",

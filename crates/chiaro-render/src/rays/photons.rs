@@ -423,15 +423,14 @@ impl Turned {
     }
 }
 
-/// How many photons a look-up gathers and how far, from the attributes of the surface
-/// shaded: AIR's `"caustic" "ngather"` and `"maxpixeldist"` (pixels where the point is),
-/// else PRMan's `"photon" "estimator"`, else `count`.
+/// How many photons a look-up gathers and how far in pixels, from the attributes of the
+/// surface shaded: AIR's `"caustic" "ngather"` and `"maxpixeldist"`, else PRMan's
+/// `"photon" "estimator"`, else `count` (as it is where the call gave it) and `pixels`.
 fn gathered(
     tracer: &Tracer<'_>,
     (count, given): (usize, bool),
-    z: f32,
     pixels: Option<f32>,
-) -> Gather {
+) -> (usize, Option<f32>) {
     let user = &tracer.prims[tracer.from].attributes.user;
     let number = |name: &str| match user.get(name) {
         Some(chiaro_vm::Answer::Floats(f)) => f.first().copied().filter(|x| *x > 0.0),
@@ -443,14 +442,7 @@ fn gathered(
             .or_else(|| number("photon:estimator"))
             .map_or(count, |x| x as usize),
     };
-    let radius = match number("caustic:maxpixeldist").or(pixels) {
-        Some(px) => {
-            let (a, b) = tracer.pixel_size();
-            px * (z.abs() * a + b)
-        }
-        None => f32::INFINITY,
-    };
-    Gather { count, radius }
+    (count, number("caustic:maxpixeldist").or(pixels))
 }
 
 /// AIR's caustic light gathers this many photons unless `"caustic" "ngather"` says.
@@ -527,13 +519,16 @@ impl Tracer<'_> {
         let (Some(ps), Some(ns)) = (ps, ns) else {
             return;
         };
+        let (count, pixels) = gathered(self, (count, given), pixels);
+        let (a, b) = self.pixel_size();
         for &lane in &lanes {
             let (p, normal) = (ps.get::<3>(lane), ns.get::<3>(lane));
             let length =
                 (normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]).sqrt();
             let e = match map {
                 Some(map) if length > 0.0 => {
-                    let gather = gathered(self, (count, given), p[2], pixels);
+                    let radius = pixels.map_or(f32::INFINITY, |px| px * (p[2].abs() * a + b));
+                    let gather = Gather { count, radius };
                     map.irradiance(p, normal.map(|x| x / length), gather)
                 }
                 _ => [0.0; 3],
