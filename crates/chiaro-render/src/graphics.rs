@@ -395,6 +395,15 @@ impl Renderer {
                 ("render", "truedisplacement", Answer::Floats(f)) if !f.is_empty() => {
                     a.true_displacement = Some(f[0] != 0.0)
                 }
+                ("cull", "hidden", Answer::Floats(f)) if !f.is_empty() => {
+                    a.cull.hidden = f[0] != 0.0
+                }
+                ("cull", "backfacing", Answer::Floats(f)) if !f.is_empty() => {
+                    a.cull.backfacing = f[0] != 0.0
+                }
+                ("dice", "rasterorient", Answer::Floats(f)) if !f.is_empty() => {
+                    a.cull.raster_orient = f[0] != 0.0
+                }
                 ("identifier", "name", Answer::Strings(s)) if !s.is_empty() => {
                     a.name = Some(s[0].clone())
                 }

@@ -280,7 +280,9 @@ impl<'a> Planner<'a> {
         // the surface under them does not, and a piece seen edge-on at a limb, measured as
         // the screen shows it, would be diced too coarsely along the eye for them. Its
         // bumps would stand as facets on the silhouette, their normals
-        // (`calculatenormal`) taken across too few points.
+        // (`calculatenormal`) taken across too few points. `Attribute "dice"
+        // "rasterorient" 0` (PRMan's, for baking) measures every piece as if it faced the
+        // eye, so a wall seen edge-on is diced as finely as one seen square.
         let moved = prim.moves();
         let straight = matches!(*whole.surface, Surface::Bilinear { .. }) && !moved;
         // Seams are looked for only where there is stitching (not on a mesh's million
@@ -293,7 +295,12 @@ impl<'a> Planner<'a> {
         let single = |m: &Matrix4| m.m.map(|row| row.map(|x| x as f32));
         let measure = Measure {
             raster: single(&(m * self.camera.raster_from_camera)),
-            upright: moved.then(|| (single(&m), single(&self.camera.raster_from_camera))),
+            upright: match (prim.attributes.cull.raster_orient, moved) {
+                (false, _) => Some(1.0),
+                (true, true) => Some(UPRIGHT),
+                (true, false) => None,
+            }
+            .map(|least| (single(&m), single(&self.camera.raster_from_camera), least)),
         };
         let mut pending: Vec<Pending> = vec![(whole, 0, Rate::Measure)];
         let first_job = self.jobs.len();
@@ -398,7 +405,11 @@ impl<'a> Planner<'a> {
                 pending.extend(piece.split(along_u).map(|p| (p, splits, next)));
                 continue;
             }
-            let near = b.min.z.max(self.camera.near);
+            // A job nothing may cull (`Attribute "cull" "hidden" 0`) is nearer than all.
+            let near = match prim.attributes.cull.hidden {
+                true => b.min.z.max(self.camera.near),
+                false => f32::NEG_INFINITY,
+            };
             // A batch is not stitched: only a whole primitive (a mesh's small face) or a
             // piece with straight edges joins one.
             let whole = piece.u == [0.0, 1.0] && piece.v == [0.0, 1.0];
@@ -468,11 +479,12 @@ impl<'a> Planner<'a> {
 }
 
 /// The matrices a piece is measured with, in single precision (all a rate rounded to a
-/// power of two needs): object to raster space, and for a piece that displacement moves,
-/// object to camera and camera to raster space.
+/// power of two needs): object to raster space, and for a piece measured upright, object
+/// to camera and camera to raster space and the least share of its length turned square
+/// to the eye a step counts.
 struct Measure {
     raster: Single,
-    upright: Option<(Single, Single)>,
+    upright: Option<(Single, Single, f32)>,
 }
 
 /// A transformation matrix in single precision.
@@ -494,7 +506,7 @@ impl Measure {
     /// The piece's length on screen along `u` and `v`, in pixels: the longest of its two
     /// edges and its middle line each way, measured through a lattice of points on it
     /// (three each way on a bilinear patch, whose lines are straight, or a small piece).
-    /// Where the piece is measured `upright`, a step counts at least `UPRIGHT` of the
+    /// Where the piece is measured `upright`, a step counts at least its share of the
     /// length it would have on screen turned square to the eye where it is.
     fn extent(&self, piece: &Piece) -> (f32, f32) {
         let small = (piece.u[1] - piece.u[0]).max(piece.v[1] - piece.v[0]) <= SMALL;
@@ -520,7 +532,7 @@ impl Measure {
             for i in 0..n {
                 let q = surface.combine(&fu[i], &fv[j]).p;
                 raster[j][i] = transform(&self.raster, [q.x, q.y, q.z]);
-                if let Some((to_camera, _)) = &self.upright {
+                if let Some((to_camera, _, _)) = &self.upright {
                     camera[j][i] = transform(to_camera, [q.x, q.y, q.z]);
                 }
             }
@@ -529,7 +541,7 @@ impl Measure {
             |a: [f32; 3], b: [f32; 3]| ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
         let step = |(j0, i0): (usize, usize), (j1, i1): (usize, usize)| {
             let flat = across(raster[j0][i0], raster[j1][i1]);
-            let Some((_, to_raster)) = &self.upright else {
+            let Some((_, to_raster, least)) = &self.upright else {
                 return flat;
             };
             // The step's length in camera space, laid across the view at its middle.
@@ -544,7 +556,7 @@ impl Measure {
                 transform(to_raster, mid),
                 transform(to_raster, [mid[0] + d, mid[1], mid[2]]),
             );
-            flat.max(UPRIGHT * square)
+            flat.max(least * square)
         };
         let lines = [0, n / 2, n - 1];
         let longest =

@@ -739,7 +739,7 @@ impl Hider<'_> {
         };
         let mut sighted = None;
         if let Eye::Camera(Some(hides)) = eye {
-            if crate::rays::casts_rays(prim) && !writes(prim.surface, "P") {
+            if crate::rays::casts_rays(prim) && !writes(prim.surface, "P") && a.cull.any() {
                 // Where the points will be sampled: stitched to coarser neighbours.
                 let mut stitched = buffers::copy(&p);
                 stitch::apply(&mut stitched, d.nu, d.nv, snaps);

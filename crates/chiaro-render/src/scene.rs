@@ -58,6 +58,18 @@ impl<'a> FrameServices<'a> {
     }
 }
 
+impl FrameServices<'_> {
+    /// The matrices from named spaces to camera space, as `space` gives them.
+    fn spaces(&self) -> impl Fn(&str) -> Option<chiaro_math::Matrix4> + '_ {
+        let (camera, state) = (self.camera, self.state);
+        move |name| {
+            camera
+                .and_then(|c| c.space_to_camera(name))
+                .or_else(|| state.named_to_camera(name))
+        }
+    }
+}
+
 impl RendererServices for FrameServices<'_> {
     fn option(&mut self, name: &str) -> Option<Answer> {
         self.options.answer(name)
@@ -66,9 +78,7 @@ impl RendererServices for FrameServices<'_> {
     /// The camera's spaces (`world`, `screen`, `NDC`, `raster`...) and the scene's
     /// `CoordinateSystem` names.
     fn space(&mut self, name: &str) -> Option<chiaro_math::Matrix4> {
-        self.camera
-            .and_then(|c| c.space_to_camera(name))
-            .or_else(|| self.state.named_to_camera(name))
+        self.spaces()(name)
     }
 
     fn print(&mut self, text: &str) {
@@ -105,6 +115,18 @@ impl RendererServices for FrameServices<'_> {
             .first()
             .is_some_and(|s| s.as_deref() == Some("raytrace"));
         match (call.function, self.tracer) {
+            ("occlusion" | "indirectdiffuse", _)
+                if !call.signature.starts_with("f(s") && crate::cloud::is_pointbased(call) =>
+            {
+                let textures = self.textures;
+                let path = &self.options.texture_path;
+                textures.clouds.pointbased(
+                    call,
+                    |name| Some(textures.made_file(name, path)),
+                    self.spaces(),
+                );
+                true
+            }
             ("trace", Some(tracer)) => {
                 tracer.trace(call, self);
                 true
@@ -139,6 +161,26 @@ impl RendererServices for FrameServices<'_> {
                 if let Some(problem) = self.textures.baked.bake(call, to) {
                     call.said.push(problem);
                 }
+                true
+            }
+            ("bake3d", _) => {
+                let Some(name) = call.strings.first().cloned().flatten() else {
+                    return false;
+                };
+                let to = self.textures.output_file(&name);
+                let spaces = self.spaces();
+                let to_space = |space: &str| spaces(space).and_then(|m| m.inverse());
+                self.textures.clouds.baking.bake3d(call, to, to_space);
+                true
+            }
+            ("texture3d", _) => {
+                let textures = self.textures;
+                let path = &self.options.texture_path;
+                textures.clouds.texture3d(
+                    call,
+                    |name| Some(textures.made_file(name, path)),
+                    self.spaces(),
+                );
                 true
             }
             ("bump", _) => crate::textures::bump(call),
@@ -430,6 +472,9 @@ impl Renderer {
         }
         for problem in self.textures.baked.write_all() {
             ctx.error("REN0111", problem);
+        }
+        for problem in self.textures.clouds.baking.write_all() {
+            ctx.error("REN0114", problem);
         }
         stats.film = start.elapsed();
         stats.tiles = self.textures.tile_stats();

@@ -107,6 +107,28 @@ pub struct Attributes {
     /// inside a `SolidBegin` block: it is seen from both sides, and only where the solid's
     /// expression says (`solids.rs`).
     pub solid: Option<u32>,
+    /// `Attribute "cull" "hidden"` and `"backfacing"` (PRMan): whether the hider may leave
+    /// unshaded what the camera will not see, hidden or turned away; and `"dice"
+    /// "rasterorient"`. A bake pass turns them off so every point of the surface is
+    /// shaded (and baked), and diced as finely where the camera sees it edge-on.
+    pub cull: Cull,
+}
+
+/// What the hider may leave unshaded, and whether it dices by what the camera sees
+/// (`Attributes::cull`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Cull {
+    pub hidden: bool,
+    pub backfacing: bool,
+    /// Whether a piece seen edge-on is diced as the screen shows it (more coarsely).
+    pub raster_orient: bool,
+}
+
+impl Cull {
+    /// Whether the hider may leave unshaded any point the camera does not see.
+    pub fn any(self) -> bool {
+        self.hidden && self.backfacing
+    }
 }
 
 impl Attributes {
@@ -164,6 +186,11 @@ impl Default for Attributes {
             trim_loops: None,
             trim_cut_inside: true,
             solid: None,
+            cull: Cull {
+                hidden: true,
+                backfacing: true,
+                raster_orient: true,
+            },
         }
     }
 }

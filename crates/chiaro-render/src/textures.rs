@@ -72,6 +72,8 @@ pub struct Texturing {
     found: Mutex<HashMap<String, Option<PathBuf>>>,
     /// What shaders `bake()` this world, written when it ends.
     pub(crate) baked: crate::bakefile::Samples,
+    /// The point clouds this world bakes (`bake3d()`) and reads.
+    pub(crate) clouds: crate::cloud::Clouds,
 }
 
 impl Texturing {
@@ -87,6 +89,7 @@ impl Texturing {
             scenes: Vec::new(),
             found: Mutex::default(),
             baked: Default::default(),
+            clouds: Default::default(),
         }
     }
 

@@ -325,7 +325,10 @@ impl Renderer {
                     "shadows are traced (by transmission(), shadow(\"raytrace\") or `Attribute \"light\" \"shadows\" \"on\"`), but no primitive casts them, so nothing is in shadow: `Attribute \"visibility\" \"transmission\" \"opaque\"` (AIR: \"shadow\" 1) makes a primitive cast them",
                 );
             }
-            if shading && diffuse && scene.meets_nothing(&prims, crate::rays::DIFFUSE) {
+            if shading
+                && crate::rays::hemispheres_traced(&prims)
+                && scene.meets_nothing(&prims, crate::rays::DIFFUSE)
+            {
                 ctx.warning(
                     "REN0104",
                     "a shader calls occlusion() or indirectdiffuse(), but no primitive is visible to diffuse rays, so nothing occludes: `Attribute \"visibility\" \"diffuse\" 1` (AIR: \"indirect\" 1; or, where neither is said, \"transmission\" \"opaque\") makes a primitive visible to them",

@@ -3,6 +3,7 @@
 //! back as textures by a second frame at each point it shows.
 
 mod common;
+mod rendered;
 
 use std::path::Path;
 use std::process::Command;
@@ -20,19 +21,8 @@ fn percentile(values: &[f32], q: f32) -> f32 {
 fn baked_maps_read_back_as_textures_give_the_values_where_the_primitive_is() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testsuite/bake");
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bake");
-    let _ = std::fs::remove_dir_all(&out);
-    std::fs::create_dir_all(&out).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
-        .arg("render")
-        .arg("--shaders")
-        .arg(format!("{}:&", dir.join("shaders").display()))
-        .arg("-o")
-        .arg(&out)
-        .arg(dir.join("scene.rib"))
-        .output()
-        .expect("chiaro runs");
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success() && stderr.is_empty(), "{stderr}");
+    let stderr = rendered::render(&dir.join("scene.rib"), &dir.join("shaders"), &out);
+    assert!(stderr.is_empty(), "{stderr}");
     // The map itself: the sphere's object space, s running round from +x, t from the
     // south pole; at s = 1/4 on the equator the point and its normal are (0, 1, 0).
     let p = read_float_tiff(&out.join("ballP.tif"));

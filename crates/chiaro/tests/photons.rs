@@ -5,6 +5,7 @@
 //! states what it allows.
 
 mod common;
+mod rendered;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -20,19 +21,7 @@ fn render(name: &str, folder: &str) -> PathBuf {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join("photons")
         .join(folder);
-    let _ = std::fs::remove_dir_all(&out);
-    std::fs::create_dir_all(&out).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_chiaro"))
-        .arg("render")
-        .arg("--shaders")
-        .arg(format!("{}:&", dir.join("shaders").display()))
-        .arg("-o")
-        .arg(&out)
-        .arg(dir.join("scene.rib"))
-        .output()
-        .expect("chiaro runs");
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{name}: {stderr}");
+    let stderr = rendered::render(&dir.join("scene.rib"), &dir.join("shaders"), &out);
     assert!(
         !stderr.contains("warning") && !stderr.contains("error"),
         "{name} reported: {stderr}"

@@ -11,6 +11,8 @@ use std::path::Path;
 
 use chiaro_math::{Matrix4, Point3, Vector3};
 
+use crate::kdtree::{dot, KdTree, Located};
+
 /// One photon where it landed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Photon {
@@ -20,12 +22,16 @@ pub struct Photon {
     pub power: [f32; 3],
 }
 
-/// The photons of one map, in a balanced kd-tree: photon `i`'s children are `2i + 1` and
-/// `2i + 2`, each node split along its `axes` entry.
+/// The photons of one map, in a kd-tree.
 #[derive(Clone, Debug, Default)]
 pub struct PhotonMap {
-    photons: Vec<Photon>,
-    axes: Vec<u8>,
+    tree: KdTree<Photon>,
+}
+
+impl Located for Photon {
+    fn at(&self) -> [f32; 3] {
+        self.p
+    }
 }
 
 /// A photon map file: its first line, and a photon's floats.
@@ -35,15 +41,6 @@ const FILE: crate::floatfile::Kind = crate::floatfile::Kind {
     records: "photons",
     floats: 9,
 };
-
-fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn distance2(a: [f32; 3], b: [f32; 3]) -> f32 {
-    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-    dot(d, d)
-}
 
 /// What a look-up gathers: how many photons at most, and how far at most.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,32 +53,27 @@ impl PhotonMap {
     /// The map of `photons`, its tree built.
     pub fn new(mut photons: Vec<Photon>) -> PhotonMap {
         photons.retain(|p| p.p.iter().chain(&p.power).all(|x| x.is_finite()));
-        let n = photons.len();
-        let mut tree = vec![None; n];
-        let mut axes = vec![0u8; n];
-        balance(&mut photons, 0, &mut tree, &mut axes);
         PhotonMap {
-            photons: tree.into_iter().flatten().collect(),
-            axes,
+            tree: KdTree::new(photons),
         }
     }
 
     pub fn len(&self) -> usize {
-        self.photons.len()
+        self.photons().len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.photons.is_empty()
+        self.photons().is_empty()
     }
 
     pub fn photons(&self) -> &[Photon] {
-        &self.photons
+        self.tree.items()
     }
 
     /// The sum of the photons' power.
     pub fn power(&self) -> [f32; 3] {
         let mut sum = [0.0f64; 3];
-        for p in &self.photons {
+        for p in self.photons() {
             for (s, c) in sum.iter_mut().zip(p.power) {
                 *s += f64::from(c);
             }
@@ -94,7 +86,7 @@ impl PhotonMap {
     /// arrived from that side, over the disc reaching the farthest of them.
     pub fn irradiance(&self, p: [f32; 3], n: [f32; 3], gather: Gather) -> [f32; 3] {
         let mut near = Vec::with_capacity(gather.count.min(4096));
-        self.nearest(p, gather, &mut near);
+        self.tree.nearest(p, gather.count, gather.radius, &mut near);
         let Some(r2) = near.iter().map(|(d, _)| *d).reduce(f32::max) else {
             return [0.0; 3];
         };
@@ -109,7 +101,7 @@ impl PhotonMap {
         }
         let mut sum = [0.0f32; 3];
         for (_, i) in &near {
-            let photon = &self.photons[*i];
+            let photon = &self.photons()[*i];
             if dot(photon.dir, n) < 0.0 {
                 for (s, c) in sum.iter_mut().zip(photon.power) {
                     *s += c;
@@ -119,53 +111,19 @@ impl PhotonMap {
         sum.map(|s| s / (std::f32::consts::PI * r2))
     }
 
-    /// The nearest photons to `p` within the gather, as (squared distance, index), at most
-    /// `gather.count`, kept as a max-heap by distance.
-    fn nearest(&self, p: [f32; 3], gather: Gather, near: &mut Vec<(f32, usize)>) {
-        if gather.count == 0 || self.photons.is_empty() {
-            return;
-        }
-        let mut reach = gather.radius * gather.radius;
-        let mut stack = vec![0usize];
-        while let Some(i) = stack.pop() {
-            if i >= self.photons.len() {
-                continue;
-            }
-            let photon = &self.photons[i];
-            let axis = self.axes[i] as usize;
-            let along = p[axis] - photon.p[axis];
-            let (near_side, far_side) = if along < 0.0 {
-                (2 * i + 1, 2 * i + 2)
-            } else {
-                (2 * i + 2, 2 * i + 1)
-            };
-            let d2 = distance2(p, photon.p);
-            if d2 < reach {
-                push(near, (d2, i), gather.count);
-                if near.len() == gather.count {
-                    reach = near[0].0;
-                }
-            }
-            if along * along < reach {
-                stack.push(far_side);
-            }
-            stack.push(near_side);
-        }
-    }
-
     /// The map moved by `m` (a point's and a direction's transformation).
     pub fn moved(&self, m: &Matrix4) -> PhotonMap {
-        let photons = self.photons.iter().map(|p| moved(p, m)).collect();
+        let photons = self.photons().iter().map(|p| moved(p, m)).collect();
         PhotonMap::new(photons)
     }
 
     /// Writes the map to `path`, each photon moved by `to_world`.
     pub fn write(&self, path: &Path, to_world: &Matrix4) -> std::io::Result<()> {
-        let floats = self.photons.iter().flat_map(|p| {
+        let floats = self.photons().iter().flat_map(|p| {
             let p = moved(p, to_world);
             p.p.into_iter().chain(p.dir).chain(p.power)
         });
-        FILE.write(path, self.photons.len(), floats)
+        FILE.write(path, self.len(), floats)
     }
 
     /// The map of the file at `path`, as it is stored (world space).
@@ -191,9 +149,9 @@ impl PhotonMap {
     pub fn ply(&self) -> String {
         let mut text = format!(
             "ply\nformat ascii 1.0\ncomment Chiaro photon map, world space\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\nproperty float red\nproperty float green\nproperty float blue\nend_header\n",
-            self.photons.len()
+            self.len()
         );
-        for p in &self.photons {
+        for p in self.photons() {
             let f: Vec<String> =
                 p.p.iter()
                     .chain(&p.dir)
@@ -204,45 +162,6 @@ impl PhotonMap {
             text.push('\n');
         }
         text
-    }
-}
-
-/// Adds `item` to the max-heap `heap` of at most `most` items.
-fn push(heap: &mut Vec<(f32, usize)>, item: (f32, usize), most: usize) {
-    let less = |a: &(f32, usize), b: &(f32, usize)| a.0 < b.0;
-    if heap.len() < most {
-        heap.push(item);
-        let mut i = heap.len() - 1;
-        while i > 0 {
-            let parent = (i - 1) / 2;
-            if less(&heap[parent], &heap[i]) {
-                heap.swap(parent, i);
-                i = parent;
-            } else {
-                break;
-            }
-        }
-        return;
-    }
-    if !less(&item, &heap[0]) {
-        return;
-    }
-    heap[0] = item;
-    let mut i = 0;
-    loop {
-        let (l, r) = (2 * i + 1, 2 * i + 2);
-        let mut largest = i;
-        if l < heap.len() && less(&heap[largest], &heap[l]) {
-            largest = l;
-        }
-        if r < heap.len() && less(&heap[largest], &heap[r]) {
-            largest = r;
-        }
-        if largest == i {
-            break;
-        }
-        heap.swap(i, largest);
-        i = largest;
     }
 }
 
@@ -258,62 +177,10 @@ fn moved(p: &Photon, m: &Matrix4) -> Photon {
     }
 }
 
-/// The size of the left subtree of a left-balanced tree of `n` nodes: the tree is filled
-/// level by level, so it sits in an array without gaps.
-fn left_size(n: usize) -> usize {
-    if n <= 1 {
-        return 0;
-    }
-    let levels = usize::BITS - n.leading_zeros();
-    let full_below = (1usize << (levels - 1)) - 1;
-    let last = n - full_below;
-    let half_last = 1usize << (levels - 2);
-    (full_below - 1) / 2 + last.min(half_last)
-}
-
-/// The corners of the box around `photons` (infinite and inside out for none).
-pub fn extent(photons: &[Photon]) -> ([f32; 3], [f32; 3]) {
-    let mut lo = [f32::INFINITY; 3];
-    let mut hi = [f32::NEG_INFINITY; 3];
-    for p in photons {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p.p[k]);
-            hi[k] = hi[k].max(p.p[k]);
-        }
-    }
-    (lo, hi)
-}
-
-/// Puts `photons` in the subtree rooted at `node`: the median along the axis of their
-/// widest extent at the root, those below it to the left, those above to the right.
-fn balance(photons: &mut [Photon], node: usize, tree: &mut [Option<Photon>], axes: &mut [u8]) {
-    if photons.is_empty() {
-        return;
-    }
-    let (lo, hi) = extent(photons);
-    let axis = (0..3)
-        .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
-        .unwrap_or(0);
-    let median = left_size(photons.len());
-    photons.select_nth_unstable_by(median, |a, b| a.p[axis].total_cmp(&b.p[axis]));
-    tree[node] = Some(photons[median]);
-    axes[node] = axis as u8;
-    let (left, rest) = photons.split_at_mut(median);
-    balance(left, 2 * node + 1, tree, axes);
-    balance(&mut rest[1..], 2 * node + 2, tree, axes);
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn hash(i: u32, salt: u32) -> f32 {
-        let mut x = i.wrapping_mul(0x9e37_79b9) ^ salt.wrapping_mul(0x85eb_ca6b);
-        x ^= x >> 15;
-        x = x.wrapping_mul(0x2c1b_3c6d);
-        x ^= x >> 12;
-        (x >> 8) as f32 / (1u32 << 24) as f32
-    }
+    use crate::kdtree::tests::hash;
 
     fn scattered(n: u32) -> Vec<Photon> {
         (0..n)
@@ -323,31 +190,6 @@ mod tests {
                 power: [1.0, 0.5, 0.25],
             })
             .collect()
-    }
-
-    #[test]
-    fn the_tree_finds_the_same_nearest_photons_as_a_search_of_them_all() {
-        let map = PhotonMap::new(scattered(2000));
-        for q in 0..50 {
-            let p = [hash(q, 7), hash(q, 8), hash(q, 9)];
-            let gather = Gather {
-                count: 20,
-                radius: 0.3,
-            };
-            let mut near = Vec::new();
-            map.nearest(p, gather, &mut near);
-            let mut found: Vec<f32> = near.iter().map(|(d, _)| *d).collect();
-            found.sort_by(f32::total_cmp);
-            let mut all: Vec<f32> = map
-                .photons()
-                .iter()
-                .map(|ph| distance2(p, ph.p))
-                .filter(|d| *d < 0.09)
-                .collect();
-            all.sort_by(f32::total_cmp);
-            all.truncate(20);
-            assert_eq!(found, all, "query {q}");
-        }
     }
 
     #[test]
@@ -392,14 +234,5 @@ mod tests {
         std::fs::write(&path, b"not a map").unwrap();
         assert!(PhotonMap::read(&path).unwrap_err().contains("not a Chiaro"));
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn left_balanced_trees_fill_their_levels_in_order() {
-        assert_eq!(
-            (1..=7).map(left_size).collect::<Vec<_>>(),
-            [0, 1, 1, 2, 3, 3, 3]
-        );
-        assert_eq!(left_size(10), 6);
     }
 }

@@ -254,6 +254,25 @@ pub(crate) fn calls(instance: &chiaro_vm::Instance, function: &str) -> bool {
         .any(|import| import.name == function)
 }
 
+/// Whether some shader of a primitive calls `occlusion()` or `indirectdiffuse()` that may
+/// cast rays: one naming neither `"pointbased"` nor `"filename"` among its strings, whose
+/// calls are then all point-based (`cloud`), reads no tree.
+pub(crate) fn hemispheres_traced(prims: &[Primitive<'_>]) -> bool {
+    let traced = |i: &chiaro_vm::Instance| {
+        let program = i.shader.program();
+        (calls(i, "occlusion") || calls(i, "indirectdiffuse"))
+            && !program.constants.iter().any(|(_, v)| {
+                matches!(v, chiaro_bytecode::Value::String(s) if s == "pointbased" || s == "filename")
+            })
+    };
+    prims.iter().any(|p| {
+        traced(p.surface)
+            || p.displacement.is_some_and(traced)
+            || p.lights.iter().any(|l| traced(&l.instance))
+            || p.attributes.atmosphere.as_ref().is_some_and(traced)
+    })
+}
+
 /// Whether some shader of a primitive calls the built-in `function`.
 pub(crate) fn called(prims: &[Primitive<'_>], function: &str) -> bool {
     let calls = |i: &chiaro_vm::Instance| calls(i, function);

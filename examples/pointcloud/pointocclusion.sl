@@ -1,0 +1,13 @@
+/* pointocclusion: ambient occlusion read from a point cloud instead of rays: white where
+   the hemisphere is open, dark where the cloud's discs cover it. */
+surface
+pointocclusion(string filename = ""; float maxsolidangle = 0.03; float microbufres = 16)
+{
+    normal Nn = normalize(N);
+    float occ = 0;
+    if (filename != "")
+        occ = occlusion(P, Nn, 0, "pointbased", 1, "filename", filename,
+                        "maxsolidangle", maxsolidangle, "microbufres", microbufres);
+    Oi = Os;
+    Ci = Os * Cs * (1 - occ);
+}
