@@ -2,7 +2,7 @@
    read from the point cloud the bake pass wrote (point-based colour bleeding). */
 surface
 bleeding(string filename = ""; float Kd = 1; float Ki = 1; color Cemit = 0;
-         float maxsolidangle = 0.03; float microbufres = 16)
+         float maxsolidangle = 0.05; float microbufres = 10)
 {
     normal Nn = normalize(N);
     color indirect = 0;

@@ -1,7 +1,7 @@
 /* pointocclusion: ambient occlusion read from a point cloud instead of rays: white where
    the hemisphere is open, dark where the cloud's discs cover it. */
 surface
-pointocclusion(string filename = ""; float maxsolidangle = 0.03; float microbufres = 16)
+pointocclusion(string filename = ""; float maxsolidangle = 0.05; float microbufres = 10)
 {
     normal Nn = normalize(N);
     float occ = 0;

@@ -236,7 +236,11 @@ impl Microbuffer {
     /// and its coverage scaled so that what it adds over the texels is its solid angle.
     fn splat(&mut self, c: [f32; 3], omega: f32, depth: f32, light: [f32; 3]) {
         let theta = (1.0 - omega / (2.0 * PI)).max(-1.0).acos();
-        let soft = SOFTNESS * self.radius[self.texel(c)];
+        let radius = self.radius[self.texel(c)];
+        if theta < TINY * radius {
+            return self.dab(c, omega, depth, light);
+        }
+        let soft = SOFTNESS * radius;
         let support = (theta + soft).min(PI).cos();
         let (windows, count) = self.windows(c, theta + soft);
         let mut drawn = 0.0;
@@ -266,6 +270,56 @@ impl Microbuffer {
         for k in 0..self.shares.len() {
             let (t, share) = self.shares[k];
             self.deposit(t as usize, (share * scale).min(1.0), depth, light);
+        }
+    }
+
+    /// Draws something far smaller than a texel, of solid angle `omega` in unit direction
+    /// `c`, over the four texels around it, each its bilinear share: as even as a soft
+    /// splat's ramp (the same sum wherever the direction falls) at four texels' cost
+    /// rather than a ramp's twenty; what falls below the horizon goes to the texels above
+    /// it, the direction being above it.
+    fn dab(&mut self, c: [f32; 3], omega: f32, depth: f32, light: [f32; 3]) {
+        if c[2] <= 0.0 {
+            return;
+        }
+        let (x, y, z) = (c[0].abs(), c[1].abs(), c[2].abs());
+        let a = if x >= y && x >= z {
+            0
+        } else if y >= z {
+            1
+        } else {
+            2
+        };
+        let m = c[a].abs();
+        let face = 2 * a + usize::from(c[a] < 0.0);
+        let res = self.resolution;
+        let last = res - 1;
+        let place = |t: f32| {
+            let at = ((t / m + 1.0) * 0.5 * res as f32 - 0.5).clamp(0.0, last as f32);
+            let low = (at as usize).min(last);
+            (low, (low + 1).min(last), at - low as f32)
+        };
+        let (r0, r1, fr) = place(c[(a + 2) % 3]);
+        let (c0, c1, fc) = place(c[(a + 1) % 3]);
+        let texel = |row: usize, column: usize| (face * res + row) * res + column;
+        let four = [
+            (texel(r0, c0), (1.0 - fr) * (1.0 - fc)),
+            (texel(r0, c1), (1.0 - fr) * fc),
+            (texel(r1, c0), fr * (1.0 - fc)),
+            (texel(r1, c1), fr * fc),
+        ];
+        let drawn: f32 = four
+            .iter()
+            .filter(|(t, _)| self.weight[*t] > 0.0)
+            .map(|(t, share)| share * self.solid_angle[*t])
+            .sum();
+        if drawn <= 0.0 {
+            return;
+        }
+        for (t, share) in four {
+            if self.weight[t] > 0.0 && share > 0.0 {
+                self.deposit(t, (share * omega / drawn).min(1.0), depth, light);
+            }
         }
     }
 
@@ -428,6 +482,12 @@ impl Frame {
 /// for no further gain (2 measured best against 1, 1.5 and 3).
 const SOFTNESS: f32 = 2.0;
 
+/// A splat whose radius is below this share of its texel's radius is dabbed (`dab`), not
+/// drawn with a ramp: in a closed box of 27 000 discs, 1.7 times as fast a gather for a
+/// change of 0.3 % in its light; at half a texel's radius the dabs' uneven sums, clipped
+/// at full coverage, left a sphere's inside 1.4 % open.
+const TINY: f32 = 0.35;
+
 /// Pending nodes: each level of the tree leaves at most seven siblings waiting.
 const STACK: usize = 8 * (MAX_DEPTH as usize + 1);
 
@@ -485,6 +545,11 @@ impl Octree {
             if d > r {
                 let (sin, cos) = (r / d, (1.0 - (r / d) * (r / d)).sqrt());
                 if n.dot(to) < d * (cos_cone * cos - sin_cone * sin) {
+                    continue;
+                }
+            }
+            if let Some((normal, offset, within)) = node.plane {
+                if (normal.dot(p - Point3::default()) - offset).abs() <= within {
                     continue;
                 }
             }

@@ -63,6 +63,11 @@ pub(super) struct Node {
     /// shading point is inside the cluster, where no far-field estimate holds.
     pub lo: Point3,
     pub hi: Point3,
+    /// Where every disk of the node lies in one plane and faces one way: the plane (its
+    /// unit normal and offset along it) and the height over it within which a point meets
+    /// them all edge-on (a floor around a point on it): the node is then passed over
+    /// whole rather than opened down to each of its disks.
+    pub plane: Option<(Vector3, f32, f32)>,
     /// Area-weighted centroid.
     pub centroid: Point3,
     /// The centroid of each of the six projections (weighted by projected area): where
@@ -144,6 +149,7 @@ impl Node {
             let count = elements.len().max(1) as f32;
             Point3::new(plain[0] / count, plain[1] / count, plain[2] / count)
         };
+        let plane = flat_plane(elements, mean, centroid);
         let centres = std::array::from_fn(|face| {
             if projected[face] > 0.0 {
                 Point3::default() + centres[face] * (1.0 / projected[face])
@@ -154,6 +160,7 @@ impl Node {
         Node {
             lo,
             hi,
+            plane,
             centroid,
             centres,
             frame,
@@ -239,6 +246,35 @@ impl Node {
         (dx * dx + dy * dy + dz * dz).sqrt()
     }
 }
+
+/// The plane of `elements` where they are flat (`Node::plane`): all normals along their
+/// mean `mean` (area-weighted, not normalised), through `centroid`, and the height over it
+/// within which a point meets every one of them edge-on, as `element` has it (a
+/// thousandth of the least disk's reach, less the slab's own thickness).
+fn flat_plane(
+    elements: &[Element],
+    mean: Vector3,
+    centroid: Point3,
+) -> Option<(Vector3, f32, f32)> {
+    let n = mean.normalize();
+    if n.length() == 0.0 || elements.iter().any(|e| e.n.dot(n) < FLAT) {
+        return None;
+    }
+    let offset = n.dot(centroid - Point3::default());
+    let thickness = elements
+        .iter()
+        .map(|e| (n.dot(e.p - Point3::default()) - offset).abs())
+        .fold(0.0, f32::max);
+    let least = elements
+        .iter()
+        .map(Element::reach)
+        .fold(f32::INFINITY, f32::min);
+    let within = 1e-3 * least - thickness;
+    (within > 0.0).then_some((n, offset, within))
+}
+
+/// The least cosine between a flat node's normals and their mean.
+const FLAT: f32 = 1.0 - 1e-6;
 
 /// Baked disks in an octree: nodes in one `Vec` with each node's children consecutive,
 /// elements reordered so that every node's lie in one run, so a gather touches memory in

@@ -113,6 +113,8 @@ impl<'a> Settings<'a> {
                 ("maxerror", None) => settings.maxerror = Some(first(&param)),
                 ("maxpixeldist", None) => settings.maxpixeldist = Some(first(&param)),
                 ("samplebase", None) if first(&param) == 0.0 => {}
+                // `"pointbased" 1` is answered from a point cloud (`cloud`): 0 asks rays.
+                ("pointbased", None) if first(&param) == 0.0 => {}
                 ("distribution", other) => call.said.push(format!(
                     "{function}() knows the distributions \"cosine\" and \"uniform\", not {other:?}: the rays are spread as the cosine"
                 )),
