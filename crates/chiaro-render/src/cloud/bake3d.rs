@@ -15,7 +15,7 @@ use std::sync::Mutex;
 use chiaro_math::{Matrix4, Point3, Vector3};
 use chiaro_vm::RendererCall;
 
-use super::file::{Channel, Cloud, Type};
+use super::file::{names, Channel, Cloud, Type};
 use crate::calls::visited;
 
 /// The points baked into each file this world, by the file.
@@ -314,13 +314,4 @@ fn moved(kind: Type, v: [f32; 3], m: &Matrix4) -> [f32; 3] {
         _ => m.transform_vector(Vector3::from_slice(&v)),
     };
     [out.x, out.y, out.z]
-}
-
-fn names(channels: &[Channel]) -> String {
-    let names: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
-    if names.is_empty() {
-        "none".into()
-    } else {
-        names.join(", ")
-    }
 }

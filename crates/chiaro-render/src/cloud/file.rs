@@ -63,6 +63,16 @@ pub struct Channel {
     pub kind: Type,
 }
 
+/// The names of `channels`, for messages: "none" for none.
+pub fn names(channels: &[Channel]) -> String {
+    let names: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
+    }
+}
+
 /// The points of a cloud, each `stride()` floats.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Cloud {

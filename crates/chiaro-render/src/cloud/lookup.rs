@@ -50,7 +50,7 @@ pub(crate) fn texture3d(call: &mut RendererCall<'_>, loaded: &Loaded, to_cloud: 
                 )),
                 None => call.said.push(format!(
                     "texture3d() finds no channel \"{name}\" in this cloud (it has {}): it is left as it was",
-                    channel_names(loaded)
+                    super::file::names(&loaded.cloud.channels)
                 )),
             },
         }
@@ -121,18 +121,4 @@ pub(crate) fn texture3d(call: &mut RendererCall<'_>, loaded: &Loaded, to_cloud: 
             .zip(outputs)
             .map(|((arg, _, _), values)| (*arg, values)),
     );
-}
-
-fn channel_names(loaded: &Loaded) -> String {
-    let names: Vec<&str> = loaded
-        .cloud
-        .channels
-        .iter()
-        .map(|c| c.name.as_str())
-        .collect();
-    if names.is_empty() {
-        "none".into()
-    } else {
-        names.join(", ")
-    }
 }
