@@ -122,7 +122,7 @@ impl RendererServices for FrameServices<'_> {
                 let path = &self.options.texture_path;
                 textures.clouds.pointbased(
                     call,
-                    |name| Some(textures.made_file(name, path)),
+                    |name| textures.made_file(name, path),
                     self.spaces(),
                 );
                 true
@@ -168,9 +168,7 @@ impl RendererServices for FrameServices<'_> {
                     return false;
                 };
                 let to = self.textures.output_file(&name);
-                let spaces = self.spaces();
-                let to_space = |space: &str| spaces(space).and_then(|m| m.inverse());
-                self.textures.clouds.baking.bake3d(call, to, to_space);
+                self.textures.clouds.baking.bake3d(call, to, self.spaces());
                 true
             }
             ("texture3d", _) => {
@@ -178,7 +176,7 @@ impl RendererServices for FrameServices<'_> {
                 let path = &self.options.texture_path;
                 textures.clouds.texture3d(
                     call,
-                    |name| Some(textures.made_file(name, path)),
+                    |name| textures.made_file(name, path),
                     self.spaces(),
                 );
                 true

@@ -29,7 +29,6 @@ struct Asked<'c> {
     radius: Option<chiaro_vm::Src<'c>>,
     scale: f32,
     interpolate: bool,
-    space: String,
     /// The channels, in the call's order, and their values.
     channels: Vec<(Channel, chiaro_vm::Src<'c>)>,
 }
@@ -39,7 +38,6 @@ fn asked<'c>(call: &RendererCall<'c>, said: &mut Vec<String>) -> Asked<'c> {
         radius: None,
         scale: 1.0,
         interpolate: false,
-        space: "world".into(),
         channels: Vec::new(),
     };
     for i in (4..call.args.len()).step_by(2) {
@@ -51,11 +49,7 @@ fn asked<'c>(call: &RendererCall<'c>, said: &mut Vec<String>) -> Asked<'c> {
             "radius" => asked.radius = Some(*value),
             "radiusscale" => asked.scale = value.at(0, 0),
             "interpolate" => asked.interpolate = value.at(0, 0) != 0.0,
-            "coordsystem" => {
-                if let Some(Some(space)) = call.strings.get(i + 1) {
-                    asked.space = space.clone();
-                }
-            }
+            "coordsystem" => {}
             _ => {
                 let kind = match (layout.base, layout.comps) {
                     (chiaro_bytecode::Base::Float, 1) => Some(Type::Float),
@@ -95,8 +89,8 @@ struct Point {
 
 impl Baking {
     /// `bake3d()` over the points the call visits, into `to`, positions moved into the
-    /// space the call names by `space`; the result (1 where baked) is set, and what is
-    /// wrong with the call, if anything, said.
+    /// space the call names (`space` gives named spaces' matrices to camera space); the
+    /// result (1 where baked) is set, and what is wrong with the call, if anything, said.
     pub(crate) fn bake3d(
         &self,
         call: &mut RendererCall<'_>,
@@ -122,15 +116,9 @@ impl Baking {
                 ));
             }
         }
-        let to_space = match space(&asked.space) {
-            Some(m) => m,
-            None => {
-                said.push(format!(
-                    "bake3d() knows no space \"{}\": the points are baked in world space",
-                    asked.space
-                ));
-                space("world").unwrap_or(Matrix4::IDENTITY)
-            }
+        let Some(to_space) = super::cloud_space(call, 4, &space) else {
+            call.said.extend(said);
+            return;
         };
         let points = self.points(call, &asked, &to_space);
         let cloud_channels: Vec<Channel> = channels.iter().map(|(c, _)| c.clone()).collect();

@@ -193,16 +193,7 @@ impl Microbuffer {
     }
 
     fn texel(&self, c: [f32; 3]) -> usize {
-        let (x, y, z) = (c[0].abs(), c[1].abs(), c[2].abs());
-        let a = if x >= y && x >= z {
-            0
-        } else if y >= z {
-            1
-        } else {
-            2
-        };
-        let m = c[a].abs();
-        let face = 2 * a + usize::from(c[a] < 0.0);
+        let (a, face, m) = face_of(c);
         let res = self.resolution;
         let cell = |t: f32| (((t / m + 1.0) * 0.5 * res as f32) as usize).min(res - 1);
         (face * res + cell(c[(a + 2) % 3])) * res + cell(c[(a + 1) % 3])
@@ -282,16 +273,7 @@ impl Microbuffer {
         if c[2] <= 0.0 {
             return;
         }
-        let (x, y, z) = (c[0].abs(), c[1].abs(), c[2].abs());
-        let a = if x >= y && x >= z {
-            0
-        } else if y >= z {
-            1
-        } else {
-            2
-        };
-        let m = c[a].abs();
-        let face = 2 * a + usize::from(c[a] < 0.0);
+        let (a, face, m) = face_of(c);
         let res = self.resolution;
         let last = res - 1;
         let place = |t: f32| {
@@ -433,6 +415,20 @@ impl Microbuffer {
             },
         }
     }
+}
+
+/// The cube face direction `c` falls on: its major axis, the face (`2 × axis`, plus one
+/// on the axis's negative side) and the axis component's size.
+fn face_of(c: [f32; 3]) -> (usize, usize, f32) {
+    let (x, y, z) = (c[0].abs(), c[1].abs(), c[2].abs());
+    let a = if x >= y && x >= z {
+        0
+    } else if y >= z {
+        1
+    } else {
+        2
+    };
+    (a, 2 * a + usize::from(c[a] < 0.0), c[a].abs())
 }
 
 /// Texels `columns` × `rows` (inclusive) of one cube face.

@@ -86,12 +86,12 @@ impl Clouds {
             .clone()
     }
 
-    /// `texture3d()`: the call's first argument names the cloud, found as `find` says
-    /// (`None` where it is not), and `space` gives the matrices of named spaces.
+    /// `texture3d()`: the call's first argument names the cloud, read from where `find`
+    /// says, and `space` gives the matrices of named spaces.
     pub(crate) fn texture3d(
         &self,
         call: &mut RendererCall<'_>,
-        find: impl Fn(&str) -> Option<PathBuf>,
+        find: impl Fn(&str) -> PathBuf,
         space: impl Fn(&str) -> Option<Matrix4>,
     ) {
         clear(call);
@@ -109,17 +109,11 @@ impl Clouds {
     fn opened(
         &self,
         call: &mut RendererCall<'_>,
-        find: &impl Fn(&str) -> Option<PathBuf>,
+        find: &impl Fn(&str) -> PathBuf,
         instead: &str,
     ) -> Option<Arc<Loaded>> {
         let function = call.function;
-        let name = named_file(call)?;
-        let Some(path) = find(&name) else {
-            call.said.push(format!(
-                "{function}() finds no point cloud \"{name}\": {instead}"
-            ));
-            return None;
-        };
+        let path = find(&named_file(call)?);
         match self.open(&path) {
             Ok(loaded) => Some(loaded),
             Err(why) => {
@@ -146,7 +140,8 @@ fn named_file(call: &RendererCall<'_>) -> Option<String> {
 }
 
 /// The matrix from the call's space to the cloud's: the `"coordsystem"` among its optional
-/// parameters from `first` on, else world space; said and `None` for a space not known.
+/// parameters from `first` on, else world space; said and `None` (the call does nothing)
+/// for a space not known.
 fn cloud_space(
     call: &mut RendererCall<'_>,
     first: usize,
@@ -161,7 +156,7 @@ fn cloud_space(
     let m = to_camera.and_then(|m| m.inverse());
     if m.is_none() {
         call.said.push(format!(
-            "{}() knows no space \"{named}\" for its point cloud: it reads nothing",
+            "{}() knows no space \"{named}\" for its point cloud: it does nothing",
             call.function
         ));
     }

@@ -23,12 +23,12 @@ use super::{Clouds, Loaded};
 use crate::calls::visited;
 
 impl Clouds {
-    /// A point-based `occlusion()` or `indirectdiffuse()`: its cloud found as `find` says,
-    /// spaces as `space` gives them (to camera space).
+    /// A point-based `occlusion()` or `indirectdiffuse()`: its cloud read from where
+    /// `find` says, spaces as `space` gives them (to camera space).
     pub(crate) fn pointbased(
         &self,
         call: &mut RendererCall<'_>,
-        find: impl Fn(&str) -> Option<PathBuf>,
+        find: impl Fn(&str) -> PathBuf,
         space: impl Fn(&str) -> Option<Matrix4>,
     ) {
         super::clear(call);

@@ -258,30 +258,28 @@ pub(crate) fn calls(instance: &chiaro_vm::Instance, function: &str) -> bool {
 /// cast rays: one naming neither `"pointbased"` nor `"filename"` among its strings, whose
 /// calls are then all point-based (`cloud`), reads no tree.
 pub(crate) fn hemispheres_traced(prims: &[Primitive<'_>]) -> bool {
-    let traced = |i: &chiaro_vm::Instance| {
-        let program = i.shader.program();
+    any_shader(prims, |i| {
         (calls(i, "occlusion") || calls(i, "indirectdiffuse"))
-            && !program.constants.iter().any(|(_, v)| {
+            && !i.shader.program().constants.iter().any(|(_, v)| {
                 matches!(v, chiaro_bytecode::Value::String(s) if s == "pointbased" || s == "filename")
             })
-    };
-    prims.iter().any(|p| {
-        traced(p.surface)
-            || p.displacement.is_some_and(traced)
-            || p.lights.iter().any(|l| traced(&l.instance))
-            || p.attributes.atmosphere.as_ref().is_some_and(traced)
     })
 }
 
 /// Whether some shader of a primitive calls the built-in `function`.
 pub(crate) fn called(prims: &[Primitive<'_>], function: &str) -> bool {
-    let calls = |i: &chiaro_vm::Instance| calls(i, function);
+    any_shader(prims, |i| calls(i, function))
+}
+
+/// Whether `test` holds for some shader a primitive runs: its surface, displacement,
+/// deformation, lights or atmosphere.
+fn any_shader(prims: &[Primitive<'_>], test: impl Fn(&chiaro_vm::Instance) -> bool) -> bool {
     prims.iter().any(|p| {
-        calls(p.surface)
-            || p.displacement.is_some_and(calls)
-            || p.deformation.is_some_and(calls)
-            || p.lights.iter().any(|l| calls(&l.instance))
-            || p.attributes.atmosphere.as_ref().is_some_and(calls)
+        test(p.surface)
+            || p.displacement.is_some_and(&test)
+            || p.deformation.is_some_and(&test)
+            || p.lights.iter().any(|l| test(&l.instance))
+            || p.attributes.atmosphere.as_ref().is_some_and(&test)
     })
 }
 
